@@ -1,0 +1,68 @@
+// `eisp plan SCENARIO [--json]`: the first planning step only, as a trace step record.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands/commands.h"
+#include "commands/planner_flags.h"
+#include "eisp/mission.h"
+#include "eisp/scenario_io.h"
+#include "eisp/trace_io.h"
+
+namespace eisp::cli {
+
+namespace {
+
+struct PlanArgs {
+  std::string scenario;
+  bool json = false;
+  PlannerFlags flags;
+};
+
+void plan(PlanArgs& args) {
+  Scenario scenario = read_scenario(args.scenario);
+  args.flags.apply(scenario);
+  auto planner = make_planner(scenario.planner.backend);
+  Mission mission(scenario);
+  StepRecord step;
+  step.cell = mission.cell();
+  step.serviced = mission.arrive();
+  step.knowledge = mission.knowledge().knowledge();
+  if (!mission.at_goal()) {
+    step.rewards = mission.rewards();
+    step.plan = planner->solve(mission.request(*step.rewards));
+    mission.advance(*step.plan);  // a trace's energies are read after the step's move
+  }
+  step.motion_energy_left = mission.motion_energy_left();
+  step.service_energy_left = mission.service_energy_left();
+  if (args.json) {
+    std::cout << step_to_json(scenario, step).dump(1) << "\n";
+    return;
+  }
+  if (!step.plan) {
+    std::printf("the start is the goal: nothing to plan\n");
+    return;
+  }
+  const PlanResult& p = *step.plan;
+  std::printf("first step from [%d,%d] with motion energy %d (planner %s)\n", step.cell / scenario.grid.cols(),
+              step.cell % scenario.grid.cols(), step.motion_energy_left, scenario.planner.backend.c_str());
+  std::printf("plan (%zu cells):", p.cells.size());
+  for (CellId x : p.cells) std::printf(" [%d,%d]", x / scenario.grid.cols(), x % scenario.grid.cols());
+  std::printf("\nobjective %.6f, bound %.6f, status %s, %lld nodes, %.3f ms\n", p.objective, p.bound,
+              std::string(to_string(p.status)).c_str(), static_cast<long long>(p.nodes_explored), p.solve_ms);
+  if (p.binaries > 0)
+    std::printf("model: %d binaries, %d continuous, %d constraints\n", p.binaries, p.continuous, p.constraints);
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand("plan", "solve the first planning step only");
+  cmd->add_option("scenario", args->scenario, "scenario file (JSON)")->required();
+  cmd->add_flag("--json", args->json, "print the step record (as in a trace) as JSON");
+  args->flags.add_to(*cmd);
+  cmd->callback([args] { plan(*args); });
+}
+
+}  // namespace eisp::cli

@@ -1,0 +1,44 @@
+#include "commands/planner_flags.h"
+
+#include "eisp/input_error.h"
+#include "eisp/planner.h"
+
+namespace eisp::cli {
+
+void PlannerFlags::add_to(CLI::App& command, bool with_seed) {
+  std::string names;
+  for (const auto& n : planner_names()) names += (names.empty() ? "" : "|") + n;
+  command.add_option("--planner", backend_, "planner backend: " + names + " (default: the scenario's, else bnb)")
+      ->check(CLI::IsMember(planner_names()));
+  for (const auto& option : numeric_options()) {
+    const std::string key = option.key;
+    if (!with_seed && key == "seed") continue;
+    options_[key] = command.add_option(option_flag(option), values_[key],
+                                       std::string(option.description) + ", in " + option_range(option) +
+                                           " (overrides the scenario's planner." +
+                                           (key == "geometric_p" ? "energy_split." : "") + key + ")");
+  }
+  command.add_option("--service-energy", service_energy_,
+                     "fix E_kappa instead of drawing it (overrides planner.energy_split)");
+}
+
+void PlannerFlags::apply(Scenario& scenario) const {
+  if (backend_) scenario.planner.backend = *backend_;
+  for (const auto& option : numeric_options()) {
+    const auto it = options_.find(option.key);
+    if (it == options_.end() || it->second->count() == 0) continue;
+    const double v = values_.at(option.key);
+    check_option(option, v, option_flag(option));
+    scenario.planner.*option.field = v;
+    if (std::string(option.key) == "geometric_p") scenario.planner.service_energy.reset();
+  }
+  if (service_energy_) {
+    const int to_goal = scenario.grid.least_energy_from(scenario.start)[scenario.goal];
+    if (*service_energy_ < 0 || scenario.energy - *service_energy_ < to_goal)
+      throw InputError("--service-energy", std::to_string(*service_energy_) + " leaves E_eps below the least energy to the goal, " +
+                                               std::to_string(to_goal));
+    scenario.planner.service_energy = service_energy_;
+  }
+}
+
+}  // namespace eisp::cli

@@ -1,0 +1,82 @@
+// `eisp run SCENARIO [--trace FILE]`: the whole mission, one log line per step, and a summary.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands/commands.h"
+#include "commands/planner_flags.h"
+#include "eisp/atomic_file.h"
+#include "eisp/mission.h"
+#include "eisp/scenario_io.h"
+#include "eisp/trace_io.h"
+
+namespace eisp::cli {
+
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string trace;
+  bool quiet = false;
+  PlannerFlags flags;
+};
+
+std::string cell_text(const Grid& g, CellId x) {
+  return "[" + std::to_string(x / g.cols()) + "," + std::to_string(x % g.cols()) + "]";
+}
+
+void print_step(const Scenario& s, const StepRecord& step) {
+  const std::string serviced = step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
+  if (step.plan) {
+    std::printf("%4d  %-8s %7d %8d  %-13s %10.4f %10.4f %9.3f  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
+                step.motion_energy_left, step.service_energy_left, serviced.c_str(), step.plan->objective,
+                step.plan->bound, step.plan->solve_ms, std::string(to_string(step.plan->status)).c_str());
+  } else {
+    std::printf("%4d  %-8s %7d %8d  %-13s %10s %10s %9s  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
+                step.motion_energy_left, step.service_energy_left, serviced.c_str(), "-", "-", "-", "goal");
+  }
+  std::fflush(stdout);
+}
+
+void run(RunArgs& args) {
+  Scenario scenario = read_scenario(args.scenario);
+  args.flags.apply(scenario);
+  auto planner = make_planner(scenario.planner.backend);
+  MissionOptions options;
+  if (!args.quiet) {
+    const EnergySplit split = EnergySplit::compute(scenario);
+    std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, planner %s\n", args.scenario.c_str(),
+                scenario.grid.rows(), scenario.grid.cols(), cell_text(scenario.grid, scenario.start).c_str(),
+                cell_text(scenario.grid, scenario.goal).c_str(), scenario.refinement.depth(),
+                scenario.planner.backend.c_str());
+    std::printf("energy: E = %d, E_goal = %d, E_kappa = %d (service), E_eps = %d (motion), N = %.3g\n", split.E,
+                split.E_goal, split.E_kappa, split.E_eps, split.N);
+    std::printf("%4s  %-8s %7s %8s  %-13s %10s %10s %9s  %s\n", "t", "cell", "motion", "service", "serviced",
+                "objective", "bound", "solve_ms", "status");
+    options.on_step = [&](const StepRecord& step) { print_step(scenario, step); };
+  }
+  options.keep_maps = !args.trace.empty();
+  const MissionTrace trace = run_mission(scenario, *planner, options);
+  if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_json(scenario, trace).dump(1) + "\n");
+  const MissionSummary& r = trace.result;
+  std::printf("result: %s after %d moves; %d target%s serviced, service reward %g; energy used: motion %d, service %d; "
+              "planning %.1f ms in all\n",
+              r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
+              r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used,
+              r.planning_ms);
+  if (!args.trace.empty()) std::printf("trace written to %s\n", args.trace.c_str());
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "run a whole mission: one log line per step, then a summary");
+  cmd->add_option("scenario", args->scenario, "scenario file (JSON, see docs/formats.md)")->required();
+  cmd->add_option("--trace", args->trace, "write the mission trace (JSON, SPEC §5) to this file");
+  cmd->add_flag("--quiet,-q", args->quiet, "print only the summary");
+  args->flags.add_to(*cmd);
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace eisp::cli

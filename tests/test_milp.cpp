@@ -1,0 +1,239 @@
+// The MILP backend on CBC: exact optimum against brute force on random tiny instances, the
+// model size on a hand-counted instance, limits, warm starts, silence and thread independence.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <thread>
+
+#include "eisp/planners/brute_force_planner.h"
+#include "eisp/planners/milp_planner.h"
+
+namespace eisp {
+namespace {
+
+struct Instance {
+  Grid grid;
+  ProductDag dag;
+  std::vector<double> rewards;
+  int D = 0;
+  double lambda = 0.5;
+  PlanRequest request(ProductNode source, double time_limit = 60,
+                      std::int64_t node_limit = INT64_MAX) const {
+    return PlanRequest{&grid, &dag, source, rewards, D, lambda, time_limit, node_limit, {}};
+  }
+};
+
+double random_reward(std::mt19937& rng) {
+  switch (std::uniform_int_distribution<int>(0, 3)(rng)) {
+    case 0: return -1;
+    case 1: return 0;
+    case 2: return 0.1;
+    default: return std::uniform_real_distribution<double>(0.5, 8)(rng);
+  }
+}
+
+// A random grid with blocks and costs in which goal is reachable from start.
+Grid random_grid(std::mt19937& rng, int n, CellId start, CellId goal) {
+  for (;;) {
+    std::vector<std::uint8_t> blocked(n * n, 0);
+    std::vector<int> cost(n * n);
+    for (int x = 0; x < n * n; ++x) {
+      blocked[x] = x != start && x != goal && std::bernoulli_distribution(0.2)(rng);
+      cost[x] = std::uniform_int_distribution<int>(1, 3)(rng);
+    }
+    Grid grid(n, n, blocked, cost);
+    if (grid.least_energy_from(start)[goal] >= 0) return grid;
+  }
+}
+
+Instance random_instance(std::mt19937& rng) {
+  const int n = std::uniform_int_distribution<int>(3, 4)(rng);
+  std::uniform_int_distribution<CellId> any_cell(0, n * n - 1);
+  const CellId start = any_cell(rng);
+  CellId goal = any_cell(rng);
+  while (goal == start) goal = any_cell(rng);
+  Instance in;
+  in.grid = random_grid(rng, n, start, goal);
+  const int least = in.grid.least_energy_from(start)[goal];
+  in.dag = ProductDag::build(in.grid, start, goal, least + std::uniform_int_distribution<int>(0, 4)(rng));
+  for (int x = 0; x < n * n; ++x) in.rewards.push_back(random_reward(rng));
+  in.D = std::uniform_int_distribution<int>(0, 2)(rng);
+  in.lambda = std::bernoulli_distribution(0.5)(rng) ? 0.5 : 0.7;
+  return in;
+}
+
+void expect_valid_path(const ProductDag& dag, ProductNode source, const PlanResult& r) {
+  ASSERT_FALSE(r.path.empty());
+  EXPECT_EQ(r.path.front(), source);
+  EXPECT_TRUE(dag.is_goal(r.path.back()));
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+    const auto succ = dag.successors(r.path[i]);
+    EXPECT_NE(std::find(succ.begin(), succ.end(), r.path[i + 1]), succ.end()) << "step " << i;
+  }
+  ASSERT_EQ(r.cells.size(), r.path.size());
+}
+
+TEST(Milp, MatchesBruteForceOnRandomTinyInstances) {
+  std::mt19937 rng(20231);
+  MilpPlanner milp;
+  BruteForcePlanner brute;
+  for (int trial = 0; trial < 120; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Instance in = random_instance(rng);
+    // Every third instance plans from an inner node, as later mission steps do.
+    ProductNode source = in.dag.source();
+    if (trial % 3 == 2) {
+      const auto reach = in.dag.reachable_from(source);
+      source = reach[std::uniform_int_distribution<std::size_t>(0, reach.size() - 1)(rng)];
+    }
+    const PlanResult expected = brute.solve(in.request(source));
+    ASSERT_EQ(expected.status, PlanStatus::optimal);
+    const PlanResult got = milp.solve(in.request(source));
+    expect_valid_path(in.dag, source, got);
+    EXPECT_EQ(got.status, PlanStatus::optimal);
+    EXPECT_NEAR(got.objective, expected.objective, 1e-6);
+    EXPECT_GE(got.bound, got.objective - 1e-9);
+    EXPECT_LE(got.bound - got.objective, 1e-6);
+  }
+}
+
+// 1x3 corridor, start [0,0], goal [0,2], energy 4, D = 1, all rewards 1.
+Instance corridor() {
+  Instance in;
+  in.grid = Grid(1, 3);
+  in.dag = ProductDag::build(in.grid, 0, 2, 4);
+  in.rewards = {1, 1, 1};
+  in.D = 1;
+  return in;
+}
+
+TEST(Milp, ModelSizeOnHandCountedCorridor) {
+  const Instance in = corridor();
+  // Nodes (0,4) (1,3) (0,2) (2,2) (1,1) (2,0); (0,0) cannot reach the goal.
+  ASSERT_EQ(in.dag.node_count(), 6);
+  ASSERT_EQ(in.dag.edge_count(), 5);
+  MilpPlanner milp;
+  const PlanResult r = milp.solve(in.request(in.dag.source()));
+  EXPECT_EQ(r.binaries, 5 + 2);                  // edges + two goal nodes to t
+  EXPECT_EQ(r.continuous, 3 + (2 + 3 + 2));      // y per cell + o_{c,v} with |c-v| <= 1
+  EXPECT_EQ(r.constraints, (6 + 1) + 3 + 7 + 3); // flow + y + o <= y + sum_v o <= 1
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_NEAR(r.objective, 3.0, 1e-9);
+  EXPECT_NEAR(r.bound, 3.0, 1e-6);
+  EXPECT_EQ(r.cells.back(), 2);
+}
+
+TEST(Milp, SourceAtGoalNeedsNoSolver) {
+  const Instance in = corridor();
+  const ProductNode goal_node = in.dag.find(2, 2);
+  ASSERT_NE(goal_node, kNoNode);
+  MilpPlanner milp;
+  const PlanResult r = milp.solve(in.request(goal_node));
+  EXPECT_EQ(r.path, std::vector<ProductNode>{goal_node});
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_NEAR(r.objective, 1.5, 1e-12);  // from the goal: cell 2 (weight 1) and cell 1 (0.5)
+  EXPECT_DOUBLE_EQ(r.bound, r.objective);
+  EXPECT_EQ(r.binaries, 0);
+}
+
+Instance larger_instance(int n, int slack, unsigned seed) {
+  std::mt19937 rng(seed);
+  Instance in;
+  in.grid = Grid(n, n);
+  const CellId goal = in.grid.id(n - 1, n - 2);
+  in.dag = ProductDag::build(in.grid, 0, goal, in.grid.least_energy_from(0)[goal] + slack);
+  for (int x = 0; x < n * n; ++x) in.rewards.push_back(std::uniform_real_distribution<double>(0.1, 8)(rng));
+  in.D = 2;
+  return in;
+}
+
+TEST(Milp, TimeLimitReturnsAValidPathAndAnHonestBound) {
+  const Instance in = larger_instance(10, 16, 5);
+  MilpPlanner milp;
+  const PlanResult r = milp.solve(in.request(in.dag.source(), 0.05));
+  expect_valid_path(in.dag, in.dag.source(), r);
+  EXPECT_GE(r.bound, r.objective);
+  if (r.status != PlanStatus::optimal) {
+    EXPECT_FALSE(r.proven_optimal());
+  }
+  EXPECT_NEAR(r.objective, Coverage(in.grid, in.rewards, in.D, in.lambda).objective(r.cells), 1e-12);
+}
+
+TEST(Milp, NoTimeAtAllFallsBackOrKeepsTheWarmStart) {
+  const Instance in = larger_instance(6, 4, 4);
+  MilpPlanner milp;
+  const PlanResult cold = milp.solve(in.request(in.dag.source(), 0));
+  EXPECT_EQ(cold.status, PlanStatus::fallback);
+  EXPECT_EQ(cold.path, least_energy_path(in.dag, in.dag.source()));
+  EXPECT_GE(cold.bound, cold.objective);
+
+  // A warm start other than the least-energy path: the first path found by always going first.
+  std::vector<ProductNode> warm{in.dag.source()};
+  while (!in.dag.is_goal(warm.back())) warm.push_back(in.dag.successors(warm.back()).back());
+  PlanRequest req = in.request(in.dag.source(), 0);
+  req.warm_start = warm;
+  const PlanResult r = milp.solve(req);
+  EXPECT_EQ(r.status, PlanStatus::time_limit);
+  EXPECT_EQ(r.path, warm);
+  EXPECT_GE(r.bound, r.objective);
+}
+
+TEST(Milp, NodeLimitStopsTheSearch) {
+  const Instance in = larger_instance(5, 4, 9);
+  MilpPlanner milp;
+  const PlanResult r = milp.solve(in.request(in.dag.source(), 60, 1));
+  expect_valid_path(in.dag, in.dag.source(), r);
+  EXPECT_GE(r.bound, r.objective);
+  EXPECT_NE(r.status, PlanStatus::time_limit);
+}
+
+TEST(Milp, WarmStartKeepsTheOptimumAndBadOnesAreIgnored) {
+  std::mt19937 rng(77);
+  MilpPlanner milp;
+  BruteForcePlanner brute;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Instance in = random_instance(rng);
+    const PlanResult expected = brute.solve(in.request(in.dag.source()));
+    const std::vector<ProductNode> good = least_energy_path(in.dag, in.dag.source());
+    const std::vector<ProductNode> bad{in.dag.source(), in.dag.source()};
+    for (const auto* warm : {&good, &bad}) {
+      PlanRequest req = in.request(in.dag.source());
+      req.warm_start = *warm;
+      const PlanResult r = milp.solve(req);
+      expect_valid_path(in.dag, in.dag.source(), r);
+      EXPECT_EQ(r.status, PlanStatus::optimal);
+      EXPECT_NEAR(r.objective, expected.objective, 1e-6);
+    }
+  }
+}
+
+TEST(Milp, PrintsNothing) {
+  const Instance in = larger_instance(4, 4, 3);
+  MilpPlanner milp;
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const PlanResult r = milp.solve(in.request(in.dag.source()));
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+}
+
+TEST(Milp, ParallelSolvesAreIndependent) {
+  const Instance a = larger_instance(4, 4, 11), b = larger_instance(4, 6, 12);
+  const PlanResult ra = MilpPlanner().solve(a.request(a.dag.source()));
+  const PlanResult rb = MilpPlanner().solve(b.request(b.dag.source()));
+  PlanResult pa, pb;
+  std::thread ta([&] { pa = MilpPlanner().solve(a.request(a.dag.source())); });
+  std::thread tb([&] { pb = MilpPlanner().solve(b.request(b.dag.source())); });
+  ta.join();
+  tb.join();
+  EXPECT_NEAR(pa.objective, ra.objective, 1e-6);
+  EXPECT_NEAR(pb.objective, rb.objective, 1e-6);
+  EXPECT_EQ(pa.status, PlanStatus::optimal);
+  EXPECT_EQ(pb.status, PlanStatus::optimal);
+}
+
+}  // namespace
+}  // namespace eisp

@@ -1,0 +1,94 @@
+// One contract for every planner backend (STYLE: OMPL's PlannerTest): on random tiny instances
+// each backend's optimum equals an independent enumeration of all plans, and plans are valid.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "eisp/planner.h"
+#include "test_support.h"
+
+namespace eisp {
+namespace {
+
+// Every plan from the source, J by its definition: the reference optimum.
+double enumerate_best(const test::TinyInstance& t, const ProductDag& dag, ProductNode v, std::vector<CellId>& cells) {
+  cells.push_back(dag.cell(v));
+  double best = -1;
+  if (dag.is_goal(v)) {
+    best = test::coverage_by_definition(t.grid, t.rewards, t.D, t.lambda, cells);
+  } else {
+    for (ProductNode w : dag.successors(v)) best = std::max(best, enumerate_best(t, dag, w, cells));
+  }
+  cells.pop_back();
+  return best;
+}
+
+void expect_valid_plan(const ProductDag& dag, ProductNode source, const PlanResult& r) {
+  ASSERT_GE(r.path.size(), 1u);
+  EXPECT_EQ(r.path.front(), source);
+  EXPECT_TRUE(dag.is_goal(r.path.back()));
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+    bool edge = false;
+    for (ProductNode w : dag.successors(r.path[i])) edge = edge || w == r.path[i + 1];
+    EXPECT_TRUE(edge) << "step " << i << " is not an edge";
+  }
+  ASSERT_EQ(r.cells.size(), r.path.size());
+  for (std::size_t i = 0; i < r.path.size(); ++i) EXPECT_EQ(r.cells[i], dag.cell(r.path[i]));
+  EXPECT_GE(r.bound, r.objective - 1e-9);
+}
+
+class PlannerContract : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlannerContract, OptimumEqualsEnumerationOnTinyInstances) {
+  auto planner = make_planner(GetParam());
+  std::mt19937 rng(17);
+  for (int i = 0; i < 120; ++i) {
+    const int side = 3 + i % 2;
+    const test::TinyInstance t = test::random_instance(rng, side, side, 4);
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+    PlanRequest req{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const PlanResult r = planner->solve(req);
+    std::vector<CellId> cells;
+    const double want = enumerate_best(t, dag, dag.source(), cells);
+    expect_valid_plan(dag, dag.source(), r);
+    EXPECT_EQ(r.status, PlanStatus::optimal);
+    EXPECT_TRUE(r.proven_optimal());
+    EXPECT_NEAR(r.objective, want, 1e-6);
+    EXPECT_NEAR(test::coverage_by_definition(t.grid, t.rewards, t.D, t.lambda, r.cells), r.objective, 1e-9);
+    EXPECT_LE(r.bound, r.objective + 1e-6);
+  }
+}
+
+TEST_P(PlannerContract, PlansFromAnInnerNode) {
+  // The request's source need not be the DAG's source: plan from a node one move in.
+  auto planner = make_planner(GetParam());
+  std::mt19937 rng(23);
+  for (int i = 0; i < 40; ++i) {
+    const test::TinyInstance t = test::random_instance(rng, 4, 4, 4);
+    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+    if (dag.successors(dag.source()).empty()) continue;
+    const ProductNode v = dag.successors(dag.source()).back();
+    PlanRequest req{&t.grid, &dag, v, t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const PlanResult r = planner->solve(req);
+    std::vector<CellId> cells;
+    expect_valid_plan(dag, v, r);
+    EXPECT_NEAR(r.objective, enumerate_best(t, dag, v, cells), 1e-6);
+  }
+}
+
+TEST_P(PlannerContract, SourceAtTheGoalIsTheOneNodePlan) {
+  auto planner = make_planner(GetParam());
+  const Grid g(2, 2);
+  const ProductDag dag = ProductDag::build(g, 0, 0, 3);
+  const std::vector<double> R{1, 1, 1, 1};
+  const PlanResult r = planner->solve(PlanRequest{&g, &dag, dag.source(), R, 1, 0.5, 10, INT64_MAX, {}});
+  ASSERT_EQ(r.path.size(), 1u);
+  EXPECT_NEAR(r.objective, 1 + 0.5 + 0.5, 1e-12);  // the goal and its two neighbours
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, PlannerContract, ::testing::ValuesIn(planner_names()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace eisp
