@@ -1,0 +1,86 @@
+// `eisp oracle SCENARIO [--json]`: the full-information plan F.I. (SPEC §3.6) of a scenario's
+// realised environment: path, serviced targets, service reward and energy used.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "eisp/environment.h"
+#include "eisp/oracle.h"
+#include "eisp/scenario_io.h"
+
+namespace eisp::cli {
+
+namespace {
+
+struct OracleArgs {
+  std::string scenario;
+  bool json = false;
+};
+
+nlohmann::json cell_json(const Grid& g, CellId x) {
+  return nlohmann::json::array({x / g.cols(), x % g.cols()});
+}
+
+nlohmann::json oracle_json(const Scenario& s, const OracleResult& r) {
+  nlohmann::json path = nlohmann::json::array();
+  for (const CellId x : r.path) path.push_back(cell_json(s.grid, x));
+  nlohmann::json serviced = nlohmann::json::array();
+  for (const auto& sv : r.serviced) {
+    const Target& t = s.targets[static_cast<std::size_t>(sv.target)];
+    serviced.push_back({{"cell", cell_json(s.grid, sv.cell)},
+                        {"symbol", t.symbol},
+                        {"reward", t.reward},
+                        {"service_energy", t.service_energy},
+                        {"step", sv.step}});
+  }
+  return {{"path", path},
+          {"serviced", serviced},
+          {"service_reward", r.reward},
+          {"targets_serviced", r.serviced.size()},
+          {"targets_present", r.targets_present},
+          {"energy", s.energy},
+          {"motion_energy_used", r.motion_energy},
+          {"service_energy_used", r.service_energy},
+          {"energy_used", r.energy_used()},
+          {"proven_optimal", r.proven_optimal}};
+}
+
+void print_text(const Scenario& s, const OracleResult& r) {
+  auto text = [&](CellId x) {
+    return "[" + std::to_string(x / s.grid.cols()) + "," + std::to_string(x % s.grid.cols()) + "]";
+  };
+  std::string path;
+  for (const CellId x : r.path) path += (path.empty() ? "" : " ") + text(x);
+  std::printf("F.I. plan (exact, full information): %zu of %d targets serviced, service reward %g\n", r.serviced.size(),
+              r.targets_present, r.reward);
+  std::printf("energy used: %d of %d (motion %d, service %d)\n", r.energy_used(), s.energy, r.motion_energy,
+              r.service_energy);
+  for (const auto& sv : r.serviced) {
+    const Target& t = s.targets[static_cast<std::size_t>(sv.target)];
+    std::printf("  service %s at %s (step %d): reward %g, energy %d\n", t.symbol.c_str(), text(sv.cell).c_str(),
+                sv.step, t.reward, t.service_energy);
+  }
+  std::printf("path (%zu moves): %s\n", r.path.size() - 1, path.c_str());
+}
+
+}  // namespace
+
+void add_oracle_command(CLI::App& app) {
+  auto args = std::make_shared<OracleArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "oracle", "the full-information baseline F.I.: the best plan knowing every cell's ground truth");
+  cmd->add_option("scenario", args->scenario, "scenario file (JSON, see docs/formats.md)")->required();
+  cmd->add_flag("--json", args->json, "print the plan as JSON");
+  cmd->callback([args] {
+    const Scenario s = read_scenario(args->scenario);
+    const OracleResult r = solve_full_information(s, Environment::realise(s));
+    if (args->json)
+      std::cout << oracle_json(s, r).dump(2) << "\n";
+    else
+      print_text(s, r);
+  });
+}
+
+}  // namespace eisp::cli
