@@ -46,6 +46,7 @@ PlanRequest Mission::request(const std::vector<double>& rewards) const {
   r.lambda = scenario_->planner.lambda;
   r.time_limit_s = scenario_->planner.time_limit_s;
   r.node_limit = static_cast<std::int64_t>(scenario_->planner.node_limit);
+  if (!rest_of_plan_.empty() && rest_of_plan_.front() == node_) r.warm_start = rest_of_plan_;
   return r;
 }
 
@@ -59,6 +60,7 @@ void Mission::advance(const PlanResult& plan) {
   summary_.motion_energy_used += dag_.energy(node_) - dag_.energy(next);
   ++summary_.moves;
   node_ = next;
+  rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end());
 }
 
 MissionTrace run_mission(const Scenario& scenario, Planner& planner, const MissionOptions& options,

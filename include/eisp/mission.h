@@ -77,6 +77,7 @@ class Mission {
   // R(x) for the current knowledge and path (Sec. "Reward Design").
   std::vector<double> rewards() const;
   // The planning request for the current node with `rewards` (which must outlive the request).
+  // Its warm start is the rest of the previous step's plan, still a valid plan from here.
   PlanRequest request(const std::vector<double>& rewards) const;
   // Takes the plan's first move (Alg. 1 lines 13-15).
   void advance(const PlanResult& plan);
@@ -104,6 +105,7 @@ class Mission {
   int service_left_ = 0;
   std::vector<std::uint8_t> visited_;
   std::vector<std::uint8_t> serviced_;
+  std::vector<ProductNode> rest_of_plan_;  // the previous plan from the current node on
   MissionSummary summary_;
 };
 

@@ -241,11 +241,13 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   configure(model, request);
   std::optional<std::vector<double>> warm;
   if (!request.warm_start.empty()) warm = plan_columns(*request.dag, lay, f.cols(), request.warm_start);
-  if (warm) model.setBestSolution(warm->data(), f.cols(), COIN_DBL_MAX, true);
 
   CbcOutcome out;
   const auto seconds_left = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  // The warm start goes in after the root LP: as an incumbent it sets a cutoff, and an LP whose
+  // optimum equals the warm start's value would then stop at that limit unproven.
   const bool lp_solved = solve_root_lp(model, seconds_left());
+  if (warm) model.setBestSolution(warm->data(), f.cols(), COIN_DBL_MAX, true);
   if (!lp_solved || seconds_left() <= 0) {
     // No time for the tree: the LP optimum (if reached) still bounds J; the warm start is the plan.
     if (lp_solved) out.bound = -model.solver()->getObjValue();
