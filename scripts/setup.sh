@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   coinor-libcbc-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcairo2-dev
+  libcairo2-dev fonts-dejavu-core
   clang libclang-rt-14-dev
   chromium
 )

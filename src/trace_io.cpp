@@ -52,7 +52,8 @@ json step_to_json(const Scenario& s, const StepRecord& step) {
     j["status"] = std::string(to_string(step.plan->status));
     j["nodes_explored"] = step.plan->nodes_explored;
   } else {
-    for (const char* key : {"plan", "objective", "bound", "proven_optimal", "solve_ms"}) j[key] = nullptr;
+    for (const char* key : {"plan", "objective", "bound", "proven_optimal", "solve_ms", "status", "nodes_explored"})
+      j[key] = nullptr;
   }
   return j;
 }

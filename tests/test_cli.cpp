@@ -14,7 +14,7 @@ const std::string kMars = std::string(EISP_SCENARIOS) + "/mars.json";
 TEST(Cli, RunMarsEndsAtTheDockAndWritesATrace) {
   const auto trace = std::filesystem::temp_directory_path() / "eisp_cli_trace.json";
   std::filesystem::remove(trace);
-  const auto r = test::run_eisp("run " + kMars + " --planner milp --trace " + trace.string());
+  const auto r = test::run_eisp("run " + kMars + " --trace " + trace.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("reached the goal"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(test::read_text(trace.string()));
@@ -24,7 +24,7 @@ TEST(Cli, RunMarsEndsAtTheDockAndWritesATrace) {
 }
 
 TEST(Cli, PlanJsonPrintsOneStepRecord) {
-  const auto r = test::run_eisp("plan " + kMars + " --planner milp --json");
+  const auto r = test::run_eisp("plan " + kMars + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["t"], 0);

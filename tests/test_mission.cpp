@@ -117,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, MissionInvariants, ::testing::ValuesIn(pla
 
 TEST(Mission, MarsReachesTheDock) {
   const Scenario s = test::mars();
-  auto planner = make_planner("milp");
+  auto planner = make_planner("bnb");
   const MissionTrace trace = run_mission(s, *planner);
   EXPECT_EQ(trace.steps.back().cell, s.grid.id(7, 6));
   EXPECT_LE(trace.result.motion_energy_used, trace.allocation.E_eps);

@@ -87,7 +87,7 @@ TEST(ScenarioIo, ErrorsNameTheField) {
 
 TEST(TraceIo, FollowsSpecFieldByField) {
   const Scenario s = test::mars();
-  auto planner = make_planner("milp");
+  auto planner = make_planner("bnb");
   const MissionTrace trace = run_mission(s, *planner);
   const json j = trace_to_json(s, trace);
   for (const char* key : {"allocation", "product", "environment", "steps", "result"}) EXPECT_TRUE(j.contains(key)) << key;
