@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
-# Set up, build everything and run the whole test suite (what CI runs).
+# Set up, build everything and run the whole test suite (what CI runs):
+# the Release suite (unit, contract, end-to-end and browser tests), then the suite again under
+# AddressSanitizer + UndefinedBehaviorSanitizer, then a short libFuzzer run (issue 6).
+# EISP_FUZZ_SECONDS (default 60) sets the fuzzing time; 0 skips it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+bash scripts/sanitize.sh
+fuzz_seconds="${EISP_FUZZ_SECONDS:-60}"
+if [ "$fuzz_seconds" -gt 0 ]; then bash scripts/fuzz.sh "$fuzz_seconds"; fi
+echo "test.sh: all suites passed"

@@ -36,4 +36,13 @@ double Coverage::objective(std::span<const CellId> visited) const {
   return J;
 }
 
+double Coverage::trivial_bound() const {
+  std::vector<double> best(cells(), 0.0);
+  for (CellId v = 0; v < cells(); ++v)
+    for (const auto& t : seen_from(v)) best[t.cell] = std::max(best[t.cell], t.weight);
+  double sum = 0;
+  for (double b : best) sum += b;
+  return sum;
+}
+
 }  // namespace eisp

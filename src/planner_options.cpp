@@ -10,17 +10,16 @@ namespace eisp {
 
 namespace {
 
-constexpr double kInf = HUGE_VAL;
-
 const std::array<NumericOption, 6> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0,
      false, 1.0, false, false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
-     &PlannerOptions::exploration_reward, 0.0, false, kInf, false, false},
+     &PlannerOptions::exploration_reward, 0.0, false, 1e12, true, false},
     {"seed", "seed of the energy-split draw (Alg. 2)", &PlannerOptions::seed, 0.0, true,
      9007199254740991.0, true, true},
+    // p >= 0.01 bounds the work of Alg. 2's redraws (about 1/p per geometric draw).
     {"geometric_p", "parameter p of the Geometric(p) draws of the energy split",
-     &PlannerOptions::geometric_p, 0.0, false, 1.0, true, false},
+     &PlannerOptions::geometric_p, 0.01, true, 1.0, true, false},
     {"time_limit_s", "wall-clock limit of one planning step, seconds", &PlannerOptions::time_limit_s,
      0.0, false, 1e6, true, false},
     {"node_limit", "search-node limit of one planning step (bnb)", &PlannerOptions::node_limit, 1.0,
@@ -29,6 +28,7 @@ const std::array<NumericOption, 6> kOptions = {{
 
 std::string number(double v) {
   if (std::isinf(v)) return "inf";
+  if (v == std::floor(v) && std::abs(v) < 1e17) return std::to_string(static_cast<long long>(v));
   std::ostringstream out;
   out.precision(12);
   out << v;

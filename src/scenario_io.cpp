@@ -49,7 +49,9 @@ void expect(bool ok, const json& j, const std::string& path, const char* what) {
 // Rejects keys not in `allowed` and returns obj (after checking it is an object).
 const json& object(const json& j, const std::string& path, std::initializer_list<const char*> allowed) {
   expect(j.is_object(), j, path, "an object");
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
+    // A named copy, not a structured binding: clang 14 cannot capture bindings in lambdas.
+    const std::string key = item.key();
     if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
       std::string list;
       for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -444,6 +446,11 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     std::string message = e.what();
     if (auto p = message.find("syntax error"); p != std::string::npos) message = message.substr(p);
     throw InputError("", source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": JSON " + message);
+  } catch (const json::exception& e) {
+    // A number too large for a double (1e400) is an out_of_range error, without a position.
+    std::string message = e.what();
+    if (auto p = message.find("] "); p != std::string::npos) message = message.substr(p + 2);
+    throw InputError("", source + ": JSON " + message);
   }
   check_duplicate_keys(text);
   return scenario_from_json(doc);

@@ -26,6 +26,8 @@ class Coverage {
   }
   // J of the set of cells `visited` (a path's cells; repeats allowed).
   double objective(std::span<const CellId> visited) const;
+  // Every cell at its best weight from anywhere: an upper bound on J that needs no search.
+  double trivial_bound() const;
   int cells() const { return static_cast<int>(first_.size()) - 1; }
 
  private:

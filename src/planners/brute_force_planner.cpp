@@ -42,16 +42,6 @@ struct Enumeration {
   }
 };
 
-double total_positive(const Coverage& coverage, int cells) {
-  // Every term seen from anywhere, each cell at its best weight: an upper bound on any J.
-  std::vector<double> best(cells, 0.0);
-  for (CellId v = 0; v < cells; ++v)
-    for (const auto& t : coverage.seen_from(v)) best[t.cell] = std::max(best[t.cell], t.weight);
-  double sum = 0;
-  for (double b : best) sum += b;
-  return sum;
-}
-
 }  // namespace
 
 PlanResult BruteForcePlanner::solve(const PlanRequest& request) {
@@ -71,7 +61,7 @@ PlanResult BruteForcePlanner::solve(const PlanRequest& request) {
     result.path = e.best_path;
     result.status = e.stopped ? e.stop_status : PlanStatus::optimal;
   }
-  result.bound = e.stopped ? total_positive(coverage, request.grid->size()) : e.best;
+  result.bound = e.stopped ? coverage.trivial_bound() : e.best;
   finish_result(request, coverage, result);
   result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -224,9 +224,11 @@ bool solve_root_lp(CbcModel& model, double seconds_left) {
   double saved = -1;
   clp->getDblParam(ClpMaxWallSeconds, saved);
   clp->setMaximumWallSeconds(seconds_left);
-  model.initialSolve();
+  // Clp's dual simplex directly: OsiClp's initialSolve may first run a presolve and crash
+  // heuristics that do not look at the clock (a 30x30 root LP overran a 2 s limit by 40 s).
+  clp->dual(0);
   clp->setMaximumWallSeconds(saved);
-  return model.solver()->isProvenOptimal();
+  return clp->status() == 0;  // what OsiClpSolverInterface::isProvenOptimal() tests
 }
 
 CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layout& lay,
@@ -267,16 +269,6 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   return out;
 }
 
-// Every cell at its best weight from anywhere: a bound that needs no solver.
-double trivial_bound(const Coverage& coverage) {
-  std::vector<double> best(coverage.cells(), 0.0);
-  for (CellId v = 0; v < coverage.cells(); ++v)
-    for (const auto& t : coverage.seen_from(v)) best[t.cell] = std::max(best[t.cell], t.weight);
-  double sum = 0;
-  for (double b : best) sum += b;
-  return sum;
-}
-
 }  // namespace
 
 PlanResult MilpPlanner::solve(const PlanRequest& request) {
@@ -299,7 +291,7 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
                                       std::chrono::duration<double>(request.time_limit_s));
   const CbcOutcome out = run_cbc(request, f, lay, deadline);
   result.nodes_explored = out.nodes;
-  result.bound = std::min(out.bound, trivial_bound(coverage));
+  result.bound = std::min(out.bound, coverage.trivial_bound());
   if (out.path.empty()) {
     result.path = least_energy_path(*request.dag, request.source);
     result.status = PlanStatus::fallback;

@@ -1,0 +1,189 @@
+// Bad input through the real `eisp run` binary (issue 6): every row of the table in
+// docs/errors.md is run and must give exactly its message and exit code and leave no trace file
+// behind. The table is the one source of truth: this test reads it, so the two cannot disagree.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+
+namespace eisp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBad = std::string(EISP_TEST_DATA) + "/bad";
+const std::string kTable = std::string(EISP_TEST_DATA) + "/../../docs/errors.md";
+// A message cell ending in this is compared as a prefix (its tail depends on the machine).
+const std::string kEllipsis = " \u2026";
+
+struct ErrorRow {
+  std::string file;     // in tests/data/bad
+  std::string args;     // extra arguments of `eisp run`
+  std::string what;     // the bad input, in words
+  int exit_code = 0;
+  std::string message;  // stderr after "eisp: error: ", <file> standing for the scenario path
+  int line = 0;         // in docs/errors.md, for failure messages
+};
+
+void PrintTo(const ErrorRow& row, std::ostream* os) { *os << row.file << (row.args.empty() ? "" : " " + row.args); }
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '`')) s.erase(s.begin());
+  while (!s.empty() && (s.back() == ' ' || s.back() == '`')) s.pop_back();
+  return s;
+}
+
+// Rows are the table lines whose first cell is a `file`; cells are separated by " | " (no
+// message contains a '|').
+std::vector<ErrorRow> table_rows() {
+  std::ifstream in(kTable);
+  std::vector<ErrorRow> rows;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    if (text.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::size_t at = 1;
+    for (std::size_t bar; (bar = text.find('|', at)) != std::string::npos; at = bar + 1)
+      cells.push_back(trim(text.substr(at, bar - at)));
+    if (cells.size() != 5) {
+      ADD_FAILURE() << kTable << ":" << line << ": expected 5 cells, got " << cells.size();
+      continue;
+    }
+    rows.push_back({cells[0], cells[1], cells[2], std::stoi(cells[3]), cells[4], line});
+  }
+  return rows;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size()) s.replace(p, from.size(), to);
+  return s;
+}
+
+// A fresh empty directory for one test's output files.
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("eisp_errors_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+std::string test_name(const testing::TestParamInfo<ErrorRow>& info) {
+  std::string name = info.param.file == "." ? "directory" : info.param.file.substr(0, info.param.file.find('.'));
+  if (!info.param.args.empty()) name += "_flag" + std::to_string(info.index);
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+class ErrorTable : public testing::TestWithParam<ErrorRow> {};
+
+TEST_P(ErrorTable, GivesTheMessageAndExitCodeAndNoTrace) {
+  const ErrorRow& row = GetParam();
+  const std::string path = kBad + "/" + row.file;
+  const fs::path dir = scratch_dir("row" + std::to_string(row.line));
+  const fs::path trace = dir / "trace.json";
+  const auto r = test::run_eisp("run " + quoted(path) + " " + row.args + " --trace " + quoted(trace.string()));
+  SCOPED_TRACE(kTable + ":" + std::to_string(row.line) + " (" + row.what + ")");
+  EXPECT_EQ(r.exit_code, row.exit_code) << r.err;
+  const std::string expected = "eisp: error: " + replace_all(row.message, "<file>", path);
+  if (expected.size() > kEllipsis.size() && expected.ends_with(kEllipsis)) {
+    const std::string prefix = expected.substr(0, expected.size() - kEllipsis.size());
+    EXPECT_EQ(r.err.substr(0, prefix.size()), prefix);
+  } else {
+    EXPECT_EQ(r.err, expected + "\n");
+  }
+  // One message: a single line on stderr.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Neither the trace nor its temporary file was written.
+  EXPECT_TRUE(files_in(dir).empty()) << files_in(dir).front();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Docs, ErrorTable, testing::ValuesIn(table_rows()), test_name);
+
+TEST(ErrorTableFiles, EveryBadFileHasARowAndEveryRowAFile) {
+  std::set<std::string> in_table;
+  for (const auto& row : table_rows()) in_table.insert(row.file);
+  ASSERT_GT(in_table.size(), 40u);
+  for (const auto& name : files_in(kBad)) {
+    if (name == "base.json") continue;
+    EXPECT_TRUE(in_table.count(name)) << "tests/data/bad/" << name << " has no row in docs/errors.md";
+  }
+  for (const auto& name : in_table) {
+    if (name == "missing.json") {
+      EXPECT_FALSE(fs::exists(kBad + "/" + name)) << "the missing-file row needs a file that does not exist";
+      continue;
+    }
+    EXPECT_TRUE(fs::exists(kBad + "/" + name)) << "docs/errors.md lists " << name << ", which does not exist";
+  }
+}
+
+// The control: every bad file is the base with one thing wrong, and the base itself runs.
+TEST(ErrorTableFiles, TheBaseScenarioIsValid) {
+  const auto r = test::run_eisp("run " + quoted(kBad + "/base.json") + " --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("reached the goal"), std::string::npos) << r.out;
+}
+
+TEST(ExitCodes, FailingRunLeavesAnExistingTraceUntouched) {
+  const fs::path dir = scratch_dir("untouched");
+  const fs::path trace = dir / "trace.json";
+  std::ofstream(trace) << "previous trace\n";
+  const auto r = test::run_eisp("run " + quoted(kBad + "/probability_sum.json") + " --trace " + quoted(trace.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(test::read_text(trace.string()), "previous trace\n");
+  EXPECT_EQ(files_in(dir).size(), 1u);
+  fs::remove_all(dir);
+}
+
+TEST(ExitCodes, UsageErrorsExitTwoWithAMessage) {
+  const std::string base = quoted(kBad + "/base.json");
+  for (const std::string& args : {std::string(""), std::string("run"), std::string("frobnicate"),
+                                 "run " + base + " --no-such-flag", "run " + base + " --planner gurobi",
+                                 "run " + base + " --lambda", "run " + base + " --time-limit-s soon"}) {
+    SCOPED_TRACE("eisp " + args);
+    const auto r = test::run_eisp(args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_FALSE(r.err.empty());
+  }
+}
+
+TEST(ExitCodes, HelpExitsZero) {
+  for (const char* args : {"--help", "run --help", "plan --help"}) {
+    SCOPED_TRACE(args);
+    const auto r = test::run_eisp(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+  }
+  EXPECT_NE(test::run_eisp("run --help").out.find("--trace"), std::string::npos);
+}
+
+// A failure that is not the input's fault (here: the trace cannot be written) is exit 1, one
+// message, and no partial file. The trace is written at the end, after the whole mission.
+TEST(ExitCodes, UnwritableTraceIsAnInternalErrorAndWritesNothing) {
+  const fs::path dir = scratch_dir("unwritable");
+  const fs::path trace = dir / "no_such_dir" / "trace.json";
+  const auto r = test::run_eisp("run " + quoted(kBad + "/base.json") + " --quiet --trace " + quoted(trace.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("eisp: internal error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(files_in(dir).empty());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace eisp
