@@ -18,27 +18,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "eisp 0.1.0");
   eisp::cli::add_run_command(app);
   eisp::cli::add_plan_command(app);
-#ifdef EISP_HAVE_BENCH
   eisp::cli::add_bench_command(app);
-#endif
-#ifdef EISP_HAVE_ORACLE
   eisp::cli::add_oracle_command(app);
-#endif
-#ifdef EISP_HAVE_GENERATE
   eisp::cli::add_generate_command(app);
-#endif
-#ifdef EISP_HAVE_EVALUATE
   eisp::cli::add_evaluate_command(app);
-#endif
-#ifdef EISP_HAVE_MERGE
   eisp::cli::add_merge_command(app);
-#endif
-#ifdef EISP_HAVE_RENDER
   eisp::cli::add_render_command(app);
-#endif
-#ifdef EISP_HAVE_REPLAY
   eisp::cli::add_replay_command(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,308 @@
+// `eisp bench`: the runtime table of the paper (Table II) for both backends in one run, larger
+// grids, a sweep of spare energy and a whole Mars mission (issue 3 item 4).
+#include <algorithm>
+#include <ctime>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "eisp/atomic_file.h"
+#include "eisp/input_error.h"
+#include "eisp/planners/bnb_runtime_instances.h"
+#include "eisp/render/plots.h"
+#include "eisp/scenario_generator.h"
+
+namespace eisp::cli {
+
+namespace {
+
+struct BenchArgs {
+  int repeats = 5;
+  double cbc_time_limit = 60;
+  double bnb_time_limit = 60;
+  bool quick = false;
+  bool sweep_cbc = false;
+  std::string json_path;
+  std::string csv_path;
+  std::string plot_path;
+};
+
+// One instance of one table, both backends.
+struct Row {
+  std::string table;
+  RuntimeCase c;
+  int nodes = 0, edges = 0;
+  int binaries = 0, continuous = 0;
+  std::optional<double> cbc_s;  // median wall time; none when not run
+  double cbc_cpu_s = 0;         // median process CPU time
+  bool cbc_capped = false;      // stopped at the time limit
+  double bnb_ms = 0;            // median wall time
+  double bnb_cpu_ms = 0;        // median process CPU time
+  std::int64_t bnb_nodes = 0;
+  double objective = 0, bound = 0;
+  std::string bnb_status;
+  bool agree = true;            // both optimal with the same objective
+};
+
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+// Process CPU time in seconds (both backends solve on the calling thread).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+Row measure(const std::string& table, const RuntimeCase& c, bool with_cbc, const BenchArgs& args) {
+  const auto step = first_step(c);
+  Row row;
+  row.table = table;
+  row.c = c;
+  row.nodes = step->mission->dag().node_count();
+  row.edges = step->mission->dag().edge_count();
+  auto bnb = make_planner("bnb");
+  std::vector<double> times, cpu;
+  PlanResult r;
+  for (int k = 0; k < args.repeats; ++k) {
+    const double cpu0 = cpu_seconds();
+    r = bnb->solve(step->request(args.bnb_time_limit));
+    cpu.push_back(1000 * (cpu_seconds() - cpu0));
+    times.push_back(r.solve_ms);
+    if (!r.proven_optimal() || r.solve_ms > 5000) break;  // as for CBC: not repeated
+  }
+  row.bnb_ms = median(times);
+  row.bnb_cpu_ms = median(cpu);
+  row.bnb_nodes = r.nodes_explored;
+  row.objective = r.objective;
+  row.bound = r.bound;
+  row.bnb_status = std::string(to_string(r.status));
+  if (!with_cbc) return row;
+  auto milp = make_planner("milp");
+  times.clear();
+  cpu.clear();
+  for (int k = 0; k < args.repeats; ++k) {
+    const double cpu0 = cpu_seconds();
+    const PlanResult m = milp->solve(step->request(args.cbc_time_limit));
+    cpu.push_back(cpu_seconds() - cpu0);
+    row.binaries = m.binaries;
+    row.continuous = m.continuous;
+    times.push_back(m.solve_ms / 1000);
+    row.cbc_capped = !m.proven_optimal();
+    row.agree = m.proven_optimal() && r.proven_optimal() && std::abs(m.objective - r.objective) <= 1e-6;
+    if (row.cbc_capped || m.solve_ms > 5000) break;  // a capped or slow solve is not repeated
+  }
+  row.cbc_s = median(times);
+  row.cbc_cpu_s = median(cpu);
+  return row;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string cbc_cell(const Row& r, const BenchArgs& args) {
+  if (!r.cbc_s) return "-";
+  return r.cbc_capped ? ">" + fmt("%g", args.cbc_time_limit) : fmt("%.3f", r.cbc_cpu_s);
+}
+
+void print_table(const std::vector<Row>& rows, const std::string& table, const BenchArgs& args) {
+  std::printf("| grid | spare | E_eps | product nodes | edges (xi) | MILP binaries | MILP continuous | CBC s (CPU) "
+              "| bnb ms (CPU) | bnb ms (wall) | ratio CBC/bnb (CPU) | bnb search nodes | bnb status | J | bound |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    if (r.table != table) continue;
+    const std::string ratio =
+        r.cbc_s ? (r.cbc_capped ? ">" : "") + fmt("%.0f", r.cbc_cpu_s * 1000 / std::max(r.bnb_cpu_ms, 1e-3)) : "-";
+    std::printf("| %s | %d | %d | %d | %d | %s | %s | %s | %.3f | %.3f | %s | %lld | %s | %.4f | %.4f |%s\n",
+                r.c.label().c_str(), r.c.spare(), r.c.E_eps, r.nodes, r.edges,
+                r.cbc_s ? std::to_string(r.binaries).c_str() : "-", r.cbc_s ? std::to_string(r.continuous).c_str() : "-",
+                cbc_cell(r, args).c_str(), r.bnb_cpu_ms, r.bnb_ms, ratio.c_str(), static_cast<long long>(r.bnb_nodes),
+                r.bnb_status.c_str(), r.objective, r.bound, r.cbc_s && !r.cbc_capped && !r.agree ? " MISMATCH" : "");
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+// The Mars case study of SPEC §4 as a scenario: every step planned by bnb.
+Scenario mars_scenario() {
+  Scenario s;
+  s.grid = Grid(8, 8);
+  s.start = 0;
+  s.goal = s.grid.id(7, 6);
+  s.energy = 22;
+  s.refinement = mars_refinement();
+  s.targets = mars_targets(s.refinement);
+  s.cells = {{{2, 3}, "Fossil", {}}, {{4, 7}, "Fossil", {}}, {{7, 2}, "Biomarker", {}}};
+  return s;
+}
+
+struct MissionRow {
+  int steps = 0;
+  double total_ms = 0, max_step_ms = 0;
+  bool all_optimal = true;
+  double service_reward = 0;
+};
+
+MissionRow measure_mission(const BenchArgs& args) {
+  const Scenario scenario = mars_scenario();
+  std::vector<double> totals;
+  MissionRow row;
+  for (int k = 0; k < args.repeats; ++k) {
+    auto bnb = make_planner("bnb");
+    MissionOptions options;
+    options.keep_maps = false;
+    const MissionTrace trace = run_mission(scenario, *bnb, options);
+    totals.push_back(trace.result.planning_ms);
+    row.steps = static_cast<int>(trace.steps.size()) - 1;
+    row.service_reward = trace.result.service_reward;
+    for (const auto& s : trace.steps)
+      if (s.plan) {
+        row.all_optimal = row.all_optimal && s.plan->proven_optimal();
+        row.max_step_ms = std::max(row.max_step_ms, s.plan->solve_ms);
+      }
+  }
+  row.total_ms = median(totals);
+  return row;
+}
+
+nlohmann::json to_json(const Row& r) {
+  nlohmann::json j = {{"table", r.table}, {"grid", r.c.label()}, {"n", r.c.n}, {"spare", r.c.spare()},
+                      {"E_eps", r.c.E_eps}, {"product_nodes", r.nodes}, {"edges", r.edges},
+                      {"bnb_ms", r.bnb_ms}, {"bnb_cpu_ms", r.bnb_cpu_ms}, {"bnb_search_nodes", r.bnb_nodes}, {"bnb_status", r.bnb_status},
+                      {"objective", r.objective}, {"bound", r.bound}};
+  if (r.cbc_s) {
+    j["cbc_s"] = *r.cbc_s;
+    j["cbc_cpu_s"] = r.cbc_cpu_s;
+    j["cbc_capped"] = r.cbc_capped;
+    j["milp_binaries"] = r.binaries;
+    j["milp_continuous"] = r.continuous;
+    j["agree"] = r.agree;
+  }
+  return j;
+}
+
+std::string to_csv(const std::vector<Row>& rows) {
+  std::ostringstream out;
+  out << "table,grid,spare,E_eps,product_nodes,edges,milp_binaries,milp_continuous,cbc_s,cbc_cpu_s,cbc_capped,bnb_ms,"
+         "bnb_cpu_ms,bnb_search_nodes,bnb_status,objective,bound\n";
+  out.precision(9);
+  for (const Row& r : rows) {
+    out << r.table << ',' << r.c.label() << ',' << r.c.spare() << ',' << r.c.E_eps << ',' << r.nodes << ',' << r.edges
+        << ',' << (r.cbc_s ? std::to_string(r.binaries) : "") << ',' << (r.cbc_s ? std::to_string(r.continuous) : "")
+        << ',' << (r.cbc_s ? std::to_string(*r.cbc_s) : "") << ',' << (r.cbc_s ? std::to_string(r.cbc_cpu_s) : "")
+        << ',' << (r.cbc_s ? (r.cbc_capped ? "1" : "0") : "") << ',' << r.bnb_ms << ',' << r.bnb_cpu_ms << ',' << r.bnb_nodes << ',' << r.bnb_status << ',' << r.objective << ',' << r.bound
+        << '\n';
+  }
+  return out.str();
+}
+
+// CPU seconds against grid side for the paper's table and the larger grids (spare energy 6-7), one
+// line per backend; a capped CBC solve is drawn at its cap.
+void write_plot(const std::vector<Row>& rows, const BenchArgs& args) {
+  render::RuntimeSeries cbc{"CBC (MILP, capped at " + fmt("%g", args.cbc_time_limit) + " s)", {}};
+  render::RuntimeSeries bnb{"bnb", {}};
+  for (const Row& r : rows) {
+    if (r.table != "paper" && r.table != "larger") continue;
+    bnb.grid_size_to_seconds.push_back({r.c.n, r.bnb_cpu_ms / 1000});
+    if (r.cbc_s) cbc.grid_size_to_seconds.push_back({r.c.n, r.cbc_cpu_s});
+  }
+  std::vector<render::RuntimeSeries> series;
+  if (!cbc.grid_size_to_seconds.empty()) series.push_back(cbc);
+  series.push_back(bnb);
+  render::write_runtime_plot(args.plot_path, series);
+  std::printf("Plot written to %s\n", args.plot_path.c_str());
+}
+
+void bench(const BenchArgs& args) {
+  if (!args.plot_path.empty()) {
+    const std::string& p = args.plot_path;
+    const auto ends = [&](const std::string& ext) {
+      return p.size() >= ext.size() && p.compare(p.size() - ext.size(), ext.size(), ext) == 0;
+    };
+    if (!ends(".png") && !ends(".svg")) throw InputError("--plot", "must end in .png or .svg");
+  }
+  const std::string cpu = cpu_name();
+  std::printf("# eisp bench: first planning step, bnb vs CBC\n\nCPU: %s (one core per solve; times are process "
+              "CPU time unless marked wall). Medians of %d runs; CBC capped at %g s (shown as >T), bnb at %g s; capped or > 5 s solves are not repeated.\nInstances: Mars refinement and "
+              "targets, n x n, start [0,0], goal [n-1,n-2], D = 2, E_kappa = %d (N = 3), no target placed.\n\n",
+              cpu.c_str(), args.repeats, args.cbc_time_limit, args.bnb_time_limit, kRuntimeServiceEnergy);
+  std::vector<Row> rows;
+  std::vector<RuntimeCase> paper = paper_table_cases();
+  if (args.quick) paper.resize(2);
+  std::printf("## Paper Table II (first step)\n\n");
+  for (const auto& c : paper) rows.push_back(measure("paper", c, true, args));
+  print_table(rows, "paper", args);
+
+  std::printf("## Larger grids, spare energy 6\n\n");
+  const std::vector<int> larger = args.quick ? std::vector<int>{12} : std::vector<int>{12, 16, 20, 32};
+  for (int n : larger) rows.push_back(measure("larger", {n, 2 * n - 3 + 6}, true, args));
+  print_table(rows, "larger", args);
+
+  std::printf("## Spare energy sweep (E_eps minus the least energy to the goal)\n\n");
+  for (int n : {10, 20}) {
+    for (int spare = 6; spare <= (args.quick ? 8 : 30); spare += 2)
+      rows.push_back(measure("sweep", {n, 2 * n - 3 + spare}, args.sweep_cbc, args));
+  }
+  print_table(rows, "sweep", args);
+
+  std::printf("## Whole Mars mission (SPEC §4), every step planned by bnb\n\n");
+  const MissionRow m = measure_mission(args);
+  std::printf("| planning steps | total planning ms (median) | slowest step ms | all proven optimal | service reward |\n"
+              "|---|---|---|---|---|\n| %d | %.3f | %.3f | %s | %g |\n\n",
+              m.steps, m.total_ms, m.max_step_ms, m.all_optimal ? "yes" : "no", m.service_reward);
+
+  if (!args.json_path.empty()) {
+    nlohmann::json doc = {{"cpu", cpu}, {"repeats", args.repeats}, {"cbc_time_limit_s", args.cbc_time_limit},
+                          {"bnb_time_limit_s", args.bnb_time_limit}, {"rows", nlohmann::json::array()},
+                          {"mars_mission", {{"steps", m.steps}, {"total_planning_ms", m.total_ms},
+                                            {"slowest_step_ms", m.max_step_ms}, {"all_optimal", m.all_optimal}}}};
+    for (const Row& r : rows) doc["rows"].push_back(to_json(r));
+    write_file_atomic(args.json_path, doc.dump(1) + "\n");
+  }
+  if (!args.csv_path.empty()) write_file_atomic(args.csv_path, to_csv(rows));
+  if (!args.plot_path.empty()) write_plot(rows, args);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "Measure the first planning step like the paper's Table II: grids 4x4..9x9 with the paper's E_eps, larger\n"
+      "grids and a sweep of spare energy, the CBC MILP and bnb on the same instances; then a whole Mars mission.\n"
+      "Prints Markdown tables (see docs/benchmarks.md).");
+  cmd->add_option("--repeats", args->repeats, "runs per instance; the median is shown")->check(CLI::Range(1, 1000));
+  cmd->add_option("--cbc-time-limit", args->cbc_time_limit, "seconds per CBC solve; capped solves show as >T")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bnb-time-limit", args->bnb_time_limit, "seconds per bnb solve")->check(CLI::PositiveNumber);
+  cmd->add_flag("--quick", args->quick, "a small subset (smoke test)");
+  cmd->add_flag("--sweep-cbc", args->sweep_cbc, "also run CBC in the spare-energy sweep (slow: most solves hit the cap)");
+  cmd->add_option("--json", args->json_path, "also write the rows as JSON to FILE");
+  cmd->add_option("--csv", args->csv_path, "also write the rows as CSV to FILE");
+  cmd->add_option("--plot", args->plot_path,
+                  "also draw seconds against grid side (paper table and larger grids), one line per backend, to "
+                  "FILE.png or FILE.svg");
+  cmd->callback([args] { bench(*args); });
+}
+
+}  // namespace eisp::cli

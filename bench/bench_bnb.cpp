@@ -1,0 +1,65 @@
+// Google Benchmark of the bnb inner loop: one first-step solve (tables, DP and search) of the
+// runtime-table instances (paper Table II and the larger grids of issue 3).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "eisp/planners/bnb_planner.h"
+#include "eisp/planners/bnb_runtime_instances.h"
+
+namespace {
+
+// Args: n, spare energy (E_eps minus the least energy to the goal).
+void BM_BnbFirstStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int spare = static_cast<int>(state.range(1));
+  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  const eisp::PlanRequest request = step->request(600);
+  eisp::BnbPlanner planner;
+  std::int64_t nodes = 0;
+  bool optimal = true;
+  for (auto _ : state) {
+    const eisp::PlanResult r = planner.solve(request);
+    nodes = r.nodes_explored;
+    optimal = optimal && r.proven_optimal();
+    benchmark::DoNotOptimize(r.objective);
+  }
+  state.counters["search_nodes"] = static_cast<double>(nodes);
+  state.counters["optimal"] = optimal ? 1 : 0;
+}
+
+// Paper Table II: (4, 11) (5, 13) (6, 16) (7, 18) (8, 20) (9, 21) as (n, spare).
+BENCHMARK(BM_BnbFirstStep)
+    ->Args({4, 6})->Args({5, 6})->Args({6, 7})->Args({7, 7})->Args({8, 7})->Args({9, 6})
+    ->Args({20, 6})->Args({32, 6})->Args({10, 10})->Args({20, 10})
+    ->Unit(benchmark::kMillisecond);
+
+// `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S]`: fixed repeats of one solve, printing nodes,
+// objective, bound and status (for callgrind, which needs a fixed amount of work).
+int probe(int argc, char** argv) {
+  if (argc < 5) return 2;
+  const int n = std::atoi(argv[2]), spare = std::atoi(argv[3]), repeats = std::atoi(argv[4]);
+  const double limit = argc > 5 ? std::atof(argv[5]) : 600;
+  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  eisp::BnbPlanner planner;
+  for (int k = 0; k < repeats; ++k) {
+    const eisp::PlanResult r = planner.solve(step->request(limit));
+    std::printf("%dx%d spare %d: %.3f ms, %lld nodes, J %.6f, bound %.6f, gap %.3f%%, %s\n", n, n, spare, r.solve_ms,
+                static_cast<long long>(r.nodes_explored), r.objective, r.bound,
+                100 * (r.bound - r.objective) / r.objective, std::string(eisp::to_string(r.status)).c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--probe") == 0) return probe(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
