@@ -32,8 +32,16 @@ void BM_BnbFirstStep(benchmark::State& state) {
 
 // Paper Table II: (4, 11) (5, 13) (6, 16) (7, 18) (8, 20) (9, 21) as (n, spare).
 BENCHMARK(BM_BnbFirstStep)
-    ->Args({4, 6})->Args({5, 6})->Args({6, 7})->Args({7, 7})->Args({8, 7})->Args({9, 6})
-    ->Args({20, 6})->Args({32, 6})->Args({10, 10})->Args({20, 10})
+    ->Args({4, 6})
+    ->Args({5, 6})
+    ->Args({6, 7})
+    ->Args({7, 7})
+    ->Args({8, 7})
+    ->Args({9, 6})
+    ->Args({20, 6})
+    ->Args({32, 6})
+    ->Args({10, 10})
+    ->Args({20, 10})
     ->Unit(benchmark::kMillisecond);
 
 // `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S]`: fixed repeats of one solve, printing nodes,

@@ -6,8 +6,8 @@
 
 #include "eisp/mission.h"
 #include "eisp/planners/bnb_planner.h"
-#include "eisp/planners/bnb_seen_table.h"
 #include "eisp/planners/bnb_runtime_instances.h"
+#include "eisp/planners/bnb_seen_table.h"
 #include "eisp/planners/brute_force_planner.h"
 #include "eisp/planners/milp_planner.h"
 #include "eisp/scenario_generator.h"
@@ -101,8 +101,10 @@ TEST(Bnb, StoppedSearchesKeepAnAdmissibleBound) {
     expect_valid_plan(b.request(b.dag.source()), r);
     EXPECT_GE(r.bound, best - 1e-9);
     EXPECT_LE(r.objective, best + 1e-9);
-    if (r.status == PlanStatus::node_limit) ++stopped;
-    else EXPECT_NEAR(r.objective, best, 1e-6);
+    if (r.status == PlanStatus::node_limit)
+      ++stopped;
+    else
+      EXPECT_NEAR(r.objective, best, 1e-6);
   }
   EXPECT_GT(stopped, 20);
 }
@@ -272,7 +274,9 @@ TEST(Bnb, EqualsBruteForceWithMoreSpareEnergy) {
   }
 }
 
-TEST(Bnb, IsTheDefaultBackend) { EXPECT_EQ(make_planner("bnb")->name(), "bnb"); }
+TEST(Bnb, IsTheDefaultBackend) {
+  EXPECT_EQ(make_planner("bnb")->name(), "bnb");
+}
 
 }  // namespace
 }  // namespace eisp

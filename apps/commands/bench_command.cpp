@@ -1,16 +1,15 @@
 // `eisp bench`: the runtime table of the paper (Table II) for both backends in one run, larger
 // grids, a sweep of spare energy and a whole Mars mission (issue 3 item 4).
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
 #include "eisp/atomic_file.h"
@@ -48,7 +47,7 @@ struct Row {
   std::int64_t bnb_nodes = 0;
   double objective = 0, bound = 0;
   std::string bnb_status;
-  bool agree = true;            // both optimal with the same objective
+  bool agree = true;  // both optimal with the same objective
 };
 
 std::string cpu_name() {
@@ -125,8 +124,9 @@ std::string cbc_cell(const Row& r, const BenchArgs& args) {
 }
 
 void print_table(const std::vector<Row>& rows, const std::string& table, const BenchArgs& args) {
-  std::printf("| grid | spare | E_eps | product nodes | edges (xi) | MILP binaries | MILP continuous | CBC s (CPU) "
-              "| bnb ms (CPU) | bnb ms (wall) | ratio CBC/bnb (CPU) | bnb search nodes | bnb status | J | bound |\n");
+  std::printf(
+      "| grid | spare | E_eps | product nodes | edges (xi) | MILP binaries | MILP continuous | CBC s (CPU) "
+      "| bnb ms (CPU) | bnb ms (wall) | ratio CBC/bnb (CPU) | bnb search nodes | bnb status | J | bound |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     if (r.table != table) continue;
@@ -134,9 +134,10 @@ void print_table(const std::vector<Row>& rows, const std::string& table, const B
         r.cbc_s ? (r.cbc_capped ? ">" : "") + fmt("%.0f", r.cbc_cpu_s * 1000 / std::max(r.bnb_cpu_ms, 1e-3)) : "-";
     std::printf("| %s | %d | %d | %d | %d | %s | %s | %s | %.3f | %.3f | %s | %lld | %s | %.4f | %.4f |%s\n",
                 r.c.label().c_str(), r.c.spare(), r.c.E_eps, r.nodes, r.edges,
-                r.cbc_s ? std::to_string(r.binaries).c_str() : "-", r.cbc_s ? std::to_string(r.continuous).c_str() : "-",
-                cbc_cell(r, args).c_str(), r.bnb_cpu_ms, r.bnb_ms, ratio.c_str(), static_cast<long long>(r.bnb_nodes),
-                r.bnb_status.c_str(), r.objective, r.bound, r.cbc_s && !r.cbc_capped && !r.agree ? " MISMATCH" : "");
+                r.cbc_s ? std::to_string(r.binaries).c_str() : "-",
+                r.cbc_s ? std::to_string(r.continuous).c_str() : "-", cbc_cell(r, args).c_str(), r.bnb_cpu_ms, r.bnb_ms,
+                ratio.c_str(), static_cast<long long>(r.bnb_nodes), r.bnb_status.c_str(), r.objective, r.bound,
+                r.cbc_s && !r.cbc_capped && !r.agree ? " MISMATCH" : "");
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -185,10 +186,19 @@ MissionRow measure_mission(const BenchArgs& args) {
 }
 
 nlohmann::json to_json(const Row& r) {
-  nlohmann::json j = {{"table", r.table}, {"grid", r.c.label()}, {"n", r.c.n}, {"spare", r.c.spare()},
-                      {"E_eps", r.c.E_eps}, {"product_nodes", r.nodes}, {"edges", r.edges},
-                      {"bnb_ms", r.bnb_ms}, {"bnb_cpu_ms", r.bnb_cpu_ms}, {"bnb_search_nodes", r.bnb_nodes}, {"bnb_status", r.bnb_status},
-                      {"objective", r.objective}, {"bound", r.bound}};
+  nlohmann::json j = {{"table", r.table},
+                      {"grid", r.c.label()},
+                      {"n", r.c.n},
+                      {"spare", r.c.spare()},
+                      {"E_eps", r.c.E_eps},
+                      {"product_nodes", r.nodes},
+                      {"edges", r.edges},
+                      {"bnb_ms", r.bnb_ms},
+                      {"bnb_cpu_ms", r.bnb_cpu_ms},
+                      {"bnb_search_nodes", r.bnb_nodes},
+                      {"bnb_status", r.bnb_status},
+                      {"objective", r.objective},
+                      {"bound", r.bound}};
   if (r.cbc_s) {
     j["cbc_s"] = *r.cbc_s;
     j["cbc_cpu_s"] = r.cbc_cpu_s;
@@ -209,8 +219,8 @@ std::string to_csv(const std::vector<Row>& rows) {
     out << r.table << ',' << r.c.label() << ',' << r.c.spare() << ',' << r.c.E_eps << ',' << r.nodes << ',' << r.edges
         << ',' << (r.cbc_s ? std::to_string(r.binaries) : "") << ',' << (r.cbc_s ? std::to_string(r.continuous) : "")
         << ',' << (r.cbc_s ? std::to_string(*r.cbc_s) : "") << ',' << (r.cbc_s ? std::to_string(r.cbc_cpu_s) : "")
-        << ',' << (r.cbc_s ? (r.cbc_capped ? "1" : "0") : "") << ',' << r.bnb_ms << ',' << r.bnb_cpu_ms << ',' << r.bnb_nodes << ',' << r.bnb_status << ',' << r.objective << ',' << r.bound
-        << '\n';
+        << ',' << (r.cbc_s ? (r.cbc_capped ? "1" : "0") : "") << ',' << r.bnb_ms << ',' << r.bnb_cpu_ms << ','
+        << r.bnb_nodes << ',' << r.bnb_status << ',' << r.objective << ',' << r.bound << '\n';
   }
   return out.str();
 }
@@ -241,10 +251,12 @@ void bench(const BenchArgs& args) {
     if (!ends(".png") && !ends(".svg")) throw InputError("--plot", "must end in .png or .svg");
   }
   const std::string cpu = cpu_name();
-  std::printf("# eisp bench: first planning step, bnb vs CBC\n\nCPU: %s (one core per solve; times are process "
-              "CPU time unless marked wall). Medians of %d runs; CBC capped at %g s (shown as >T), bnb at %g s; capped or > 5 s solves are not repeated.\nInstances: Mars refinement and "
-              "targets, n x n, start [0,0], goal [n-1,n-2], D = 2, E_kappa = %d (N = 3), no target placed.\n\n",
-              cpu.c_str(), args.repeats, args.cbc_time_limit, args.bnb_time_limit, kRuntimeServiceEnergy);
+  std::printf(
+      "# eisp bench: first planning step, bnb vs CBC\n\nCPU: %s (one core per solve; times are process "
+      "CPU time unless marked wall). Medians of %d runs; CBC capped at %g s (shown as >T), bnb at %g s; capped or > 5 "
+      "s solves are not repeated.\nInstances: Mars refinement and "
+      "targets, n x n, start [0,0], goal [n-1,n-2], D = 2, E_kappa = %d (N = 3), no target placed.\n\n",
+      cpu.c_str(), args.repeats, args.cbc_time_limit, args.bnb_time_limit, kRuntimeServiceEnergy);
   std::vector<Row> rows;
   std::vector<RuntimeCase> paper = paper_table_cases();
   if (args.quick) paper.resize(2);
@@ -266,15 +278,22 @@ void bench(const BenchArgs& args) {
 
   std::printf("## Whole Mars mission (SPEC §4), every step planned by bnb\n\n");
   const MissionRow m = measure_mission(args);
-  std::printf("| planning steps | total planning ms (median) | slowest step ms | all proven optimal | service reward |\n"
-              "|---|---|---|---|---|\n| %d | %.3f | %.3f | %s | %g |\n\n",
-              m.steps, m.total_ms, m.max_step_ms, m.all_optimal ? "yes" : "no", m.service_reward);
+  std::printf(
+      "| planning steps | total planning ms (median) | slowest step ms | all proven optimal | service reward |\n"
+      "|---|---|---|---|---|\n| %d | %.3f | %.3f | %s | %g |\n\n",
+      m.steps, m.total_ms, m.max_step_ms, m.all_optimal ? "yes" : "no", m.service_reward);
 
   if (!args.json_path.empty()) {
-    nlohmann::json doc = {{"cpu", cpu}, {"repeats", args.repeats}, {"cbc_time_limit_s", args.cbc_time_limit},
-                          {"bnb_time_limit_s", args.bnb_time_limit}, {"rows", nlohmann::json::array()},
-                          {"mars_mission", {{"steps", m.steps}, {"total_planning_ms", m.total_ms},
-                                            {"slowest_step_ms", m.max_step_ms}, {"all_optimal", m.all_optimal}}}};
+    nlohmann::json doc = {{"cpu", cpu},
+                          {"repeats", args.repeats},
+                          {"cbc_time_limit_s", args.cbc_time_limit},
+                          {"bnb_time_limit_s", args.bnb_time_limit},
+                          {"rows", nlohmann::json::array()},
+                          {"mars_mission",
+                           {{"steps", m.steps},
+                            {"total_planning_ms", m.total_ms},
+                            {"slowest_step_ms", m.max_step_ms},
+                            {"all_optimal", m.all_optimal}}}};
     for (const Row& r : rows) doc["rows"].push_back(to_json(r));
     write_file_atomic(args.json_path, doc.dump(1) + "\n");
   }
@@ -296,7 +315,8 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bnb-time-limit", args->bnb_time_limit, "seconds per bnb solve")->check(CLI::PositiveNumber);
   cmd->add_flag("--quick", args->quick, "a small subset (smoke test)");
-  cmd->add_flag("--sweep-cbc", args->sweep_cbc, "also run CBC in the spare-energy sweep (slow: most solves hit the cap)");
+  cmd->add_flag("--sweep-cbc", args->sweep_cbc,
+                "also run CBC in the spare-energy sweep (slow: most solves hit the cap)");
   cmd->add_option("--json", args->json_path, "also write the rows as JSON to FILE");
   cmd->add_option("--csv", args->csv_path, "also write the rows as CSV to FILE");
   cmd->add_option("--plot", args->plot_path,

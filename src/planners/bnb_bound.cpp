@@ -159,7 +159,6 @@ void build_to_go(const PlanRequest& request, BnbPlanner::Tables& t) {
   }
 }
 
-
 }  // namespace
 
 void build(const PlanRequest& request, BnbPlanner::Tables& t) {

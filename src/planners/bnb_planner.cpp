@@ -2,15 +2,14 @@
 // exact coverage kept by per-(cell, distance) counters, pruning by a DP bound built per step.
 #include "eisp/planners/bnb_planner.h"
 
-#include "eisp/planners/bnb_bound.h"
-
-#include "eisp/rng.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+
+#include "eisp/planners/bnb_bound.h"
+#include "eisp/rng.h"
 
 namespace eisp {
 
@@ -20,12 +19,15 @@ using Clock = std::chrono::steady_clock;
 using bnb_bound::kNoSlot;
 using bnb_bound::kSlots;
 using bnb_bound::move_direction;
-inline int next_slot(int, int m) { return m; }
+inline int next_slot(int, int m) {
+  return m;
+}
 // States with less spare energy than this skip the table of finished states (measured: their
 // repeats are rare and a look-up is a cache miss).
 constexpr int kSeenMinSpare = 4;
 // Aspiration floor: incumbent + kAspiration * gap, while the gap exceeds kAspirationMinGap * J.
 constexpr double kAspiration = 0.5;
+constexpr double kAspirationLater = 0.25;  // after a failed pass: the optimum is nearer the incumbent
 constexpr double kAspirationMinGap = 2e-3;
 // Share of the time limit after which a floor pass that has not reached its floor is abandoned.
 constexpr double kFloorTimeShare = 0.5;
@@ -168,9 +170,7 @@ struct Search {
   // A pass of the search may be given a floor above the incumbent (aspiration, see solve): it
   // then explores only what could beat max(best, floor).
   double floor = kNegInf;
-  bool improves(double bound) const {
-    return bound > std::max(best, floor) + 1e-9 * std::max(1.0, std::abs(best));
-  }
+  bool improves(double bound) const { return bound > std::max(best, floor) + 1e-9 * std::max(1.0, std::abs(best)); }
 
   void stop(PlanStatus why) {
     stopped = true;
@@ -186,11 +186,14 @@ struct Search {
 
   // v: the last node of `path`, its last moves in `slot`, J the coverage of `path`.
   void visit(ProductNode v, int slot, double J) {
-    if (++nodes > node_limit) stop(PlanStatus::node_limit);
+    if (++nodes > node_limit)
+      stop(PlanStatus::node_limit);
     else if ((nodes & 1023) == 0) {
       const auto now = Clock::now();
-      if (now > deadline) stop(PlanStatus::time_limit);
-      else if (now > floor_deadline && floor > best) abandoned = stopped = true;
+      if (now > deadline)
+        stop(PlanStatus::time_limit);
+      else if (now > floor_deadline && floor > best)
+        abandoned = stopped = true;
     }
     if (stopped) {
       open_bound = std::max(open_bound, bound(v, slot, J));
@@ -221,11 +224,11 @@ struct Search {
     for (ProductNode w : dag.successors(v)) {
       const CellId z = dag.cell(w);
       const int m = move_direction(y, z, t.cols);
-      const double optimistic =
-          J + std::min(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
-                           t.to_go[static_cast<std::size_t>(w) * kSlots + m],
-                       ordinary_left) +
-          high_here + 1e-9;
+      const double optimistic = J +
+                                std::min(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
+                                             t.to_go[static_cast<std::size_t>(w) * kSlots + m],
+                                         ordinary_left) +
+                                high_here + 1e-9;
       if (!improves(optimistic)) {
         if (stopped) open_bound = std::max(open_bound, optimistic);
         continue;
@@ -323,11 +326,16 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   bnb_bound::build(request, tables_);
   prepare_seen(*request.grid, tables_);
 
-  Search search{dag, tables_, dag.energy_to_goal(),
-                start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s)),
-                request.node_limit, {}, {}};
-  search.floor_deadline =
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kFloorTimeShare * request.time_limit_s));
+  Search search{
+      dag,
+      tables_,
+      dag.energy_to_goal(),
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s)),
+      request.node_limit,
+      {},
+      {}};
+  search.floor_deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(kFloorTimeShare * request.time_limit_s));
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
   search.best_path.reserve(search.path.capacity());
   // First incumbents: the warm start (e.g. the rest of the last plan) and a least-energy path,
@@ -350,15 +358,16 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   // without one proves that no plan exceeds the floor, which becomes the upper bound.
   double upper = search.bound(request.source, kNoSlot, J0);
   search.open_bound = search.stopped ? upper : kNegInf;
+  int passes = 0;
   while (!search.stopped) {
     const double tolerance = 1e-9 * std::max(1.0, std::abs(search.best));
     const double gap = upper - search.best;
     if (gap <= tolerance) break;
-    search.floor = gap > kAspirationMinGap * std::max(1.0, std::abs(search.best)) ? search.best + kAspiration * gap
-                                                                                 : kNegInf;
+    const double share = passes++ == 0 ? kAspiration : kAspirationLater;
+    search.floor = gap > kAspirationMinGap * std::max(1.0, std::abs(search.best)) ? search.best + share * gap : kNegInf;
     search.visit(request.source, kNoSlot, J0);
     tables_.seen.next_generation();  // its entries were finished under the floor
-    if (search.abandoned) {  // proves nothing: start again without a floor
+    if (search.abandoned) {          // proves nothing: start again without a floor
       search.abandoned = search.stopped = false;
       search.open_bound = kNegInf;
       search.floor = kNegInf;
@@ -374,7 +383,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   result.path = std::move(search.best_path);
   result.status = search.stopped ? search.status : PlanStatus::optimal;
   result.nodes_explored = search.nodes;
-  result.bound = search.stopped ? std::min(upper, std::max({search.best, search.floor, search.open_bound})) : search.best;
+  result.bound =
+      search.stopped ? std::min(upper, std::max({search.best, search.floor, search.open_bound})) : search.best;
   const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
   finish_result(request, coverage, result);
   if (!search.stopped) result.bound = result.objective;

@@ -19,7 +19,6 @@ inline int move_direction(CellId y, CellId z, int cols) {
   return dz == 1 ? 1 : 3;
 }
 
-
 // Fills every table of `t` but the search's own (count, nearest, current are reset).
 void build(const PlanRequest& request, BnbPlanner::Tables& t);
 

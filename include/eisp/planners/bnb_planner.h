@@ -35,8 +35,8 @@ class BnbPlanner final : public Planner {
     // the DP, which could collect them again after every loop.
     std::vector<std::int32_t> high_index;  // per cell: index in high_cells, or -1 (DP cells)
     std::vector<std::int32_t> high_cells;
-    std::vector<std::int32_t> high_need;   // [(x * high_cells + h) * (D + 1) + d]: energy needed
-                                           // from x to see high cell h within distance d
+    std::vector<std::int32_t> high_need;  // [(x * high_cells + h) * (D + 1) + d]: energy needed
+                                          // from x to see high cell h within distance d
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
     // Finished search states (cell, set of plan cells) with their energy: a state reached again
     // with no more energy cannot do better (its completions are the finished one's).

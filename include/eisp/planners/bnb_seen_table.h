@@ -58,7 +58,7 @@ class BnbSeenTable {
   }
 
  private:
-  static constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+  static constexpr std::size_t kMaxBytes = std::size_t{16} << 20;
   // A slot: key, (cell, generation, energy + 1), the set's words; a slot of another
   // generation is empty.
   std::uint64_t pack(std::int32_t cell, std::int32_t energy) const {
