@@ -60,25 +60,29 @@ void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double width
   cairo_restore(cr);
 }
 
-void path_node(cairo_t* cr, double cx, double cy, double radius) {
-  cairo_save(cr);
+namespace {
+
+// A filled disc with a white ring, the shape of path nodes and of the robot.
+void ringed_disc(cairo_t* cr, double cx, double cy, double radius, Rgb fill, double ring_width) {
   cairo_arc(cr, cx, cy, radius, 0, 2 * M_PI);
-  set_colour(cr, kPathNode);
+  set_colour(cr, fill);
   cairo_fill_preserve(cr);
   set_colour(cr, {1, 1, 1});
-  cairo_set_line_width(cr, std::max(0.8, radius * 0.3));
+  cairo_set_line_width(cr, ring_width);
   cairo_stroke(cr);
+}
+
+}  // namespace
+
+void path_node(cairo_t* cr, double cx, double cy, double radius) {
+  cairo_save(cr);
+  ringed_disc(cr, cx, cy, radius, kPathNode, std::max(0.8, radius * 0.3));
   cairo_restore(cr);
 }
 
 void robot(cairo_t* cr, double cx, double cy, double radius) {
   cairo_save(cr);
-  cairo_arc(cr, cx, cy, radius, 0, 2 * M_PI);
-  set_colour(cr, kRobot);
-  cairo_fill_preserve(cr);
-  set_colour(cr, {1, 1, 1});
-  cairo_set_line_width(cr, std::max(1.5, radius * 0.22));
-  cairo_stroke(cr);
+  ringed_disc(cr, cx, cy, radius, kRobot, std::max(1.5, radius * 0.22));
   // An inner dot makes the robot read as a marker, not as a dark cell value.
   cairo_arc(cr, cx, cy, radius * 0.3, 0, 2 * M_PI);
   set_colour(cr, kSensing);
