@@ -6,8 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+bash scripts/build.sh -DEISP_BUILD_TESTS=ON -DEISP_BUILD_BENCHMARKS=ON
+ctest --test-dir build --output-on-failure --no-tests=error -j"$(nproc)"
 bash scripts/sanitize.sh
 fuzz_seconds="${EISP_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then bash scripts/fuzz.sh "$fuzz_seconds"; fi
