@@ -52,21 +52,6 @@ void expect_valid_plan(const PlanRequest& req, const PlanResult& r) {
   EXPECT_GE(r.bound, r.objective - 1e-12);
 }
 
-bool milp_available() {
-  // The CBC backend may still be a placeholder in a partial tree: probe it once.
-  static const bool available = [] {
-    Grid grid(1, 2);
-    const ProductDag dag = ProductDag::build(grid, 0, 1, 1);
-    const std::vector<double> R{1, 1};
-    try {
-      MilpPlanner().solve(PlanRequest{&grid, &dag, 0, R, 1, 0.5, 10, INT64_MAX, {}});
-      return true;
-    } catch (const std::logic_error&) {
-      return false;
-    }
-  }();
-  return available;
-}
 
 TEST(Bnb, EqualsBruteForceOnRandomTinyInstances) {
   std::mt19937 rng(3);
@@ -110,7 +95,6 @@ TEST(Bnb, StoppedSearchesKeepAnAdmissibleBound) {
 }
 
 TEST(Bnb, EqualsCbcOnSmallInstances) {
-  if (!milp_available()) GTEST_SKIP() << "the CBC backend is not built yet";
   std::mt19937 rng(5);
   BnbPlanner bnb;
   MilpPlanner milp;
@@ -129,7 +113,6 @@ TEST(Bnb, EqualsCbcOnSmallInstances) {
 }
 
 TEST(Bnb, EqualsCbcOnThePaperTableFirstSteps) {
-  if (!milp_available()) GTEST_SKIP() << "the CBC backend is not built yet";
   BnbPlanner bnb;
   MilpPlanner milp;
   for (const RuntimeCase& c : paper_table_cases()) {
@@ -145,7 +128,6 @@ TEST(Bnb, EqualsCbcOnThePaperTableFirstSteps) {
 }
 
 TEST(Bnb, WholeMissionsAgreeWithCbcAtEveryStep) {
-  if (!milp_available()) GTEST_SKIP() << "the CBC backend is not built yet";
   const GeneratorCase cases[] = {{4, 4, 15, 3}, {5, 5, 17, 3}, {5, 5, 15, 2}, {4, 4, 13, 2}};
   BnbPlanner bnb;
   MilpPlanner milp;

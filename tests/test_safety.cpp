@@ -102,7 +102,6 @@ void expect_valid_plan(const PlanRequest& request, const PlanResult& plan) {
 }
 
 // Backends still being written throw "not built yet"; their tests are skipped until they land.
-bool not_built(const std::exception& e) { return std::string(e.what()).find("not built yet") != std::string::npos; }
 
 class Safety : public testing::TestWithParam<Case> {
  protected:
@@ -129,13 +128,7 @@ class Safety : public testing::TestWithParam<Case> {
     const auto to_goal = scenario_.grid.least_energy_to(scenario_.goal);
     MissionOptions options;
     options.keep_maps = false;
-    MissionTrace trace;
-    try {
-      trace = run_mission(scenario_, *planner_, options);
-    } catch (const std::exception& e) {
-      if (not_built(e)) GTEST_SKIP() << e.what();
-      throw;
-    }
+    const MissionTrace trace = run_mission(scenario_, *planner_, options);
     ASSERT_TRUE(trace.result.reached_goal);
     EXPECT_EQ(trace.steps.back().cell, scenario_.goal);
     for (std::size_t t = 0; t < trace.steps.size(); ++t) {
@@ -165,13 +158,7 @@ class Safety : public testing::TestWithParam<Case> {
 TEST_P(Safety, TinyTimeLimitReturnsAValidPlanWithABound) {
   Mission mission(scenario_);
   const PlanRequest request = first_request(mission, kTinyTimeLimit, INT64_MAX);
-  PlanResult plan;
-  try {
-    plan = planner_->solve(request);
-  } catch (const std::exception& e) {
-    if (not_built(e)) GTEST_SKIP() << e.what();
-    throw;
-  }
+  const PlanResult plan = planner_->solve(request);
   expect_valid_plan(request, plan);
   // 900 cells with 40 spare energy cannot be solved to optimality in 0.1 ms.
   EXPECT_TRUE(plan.status == PlanStatus::time_limit || plan.status == PlanStatus::fallback)
@@ -188,13 +175,7 @@ TEST_P(Safety, NodeLimitReturnsAValidPlanWithABound) {
     Mission mission(scenario_);
     // The time limit only keeps a backend that ignores node limits from taking long.
     const PlanRequest request = first_request(mission, 0.5, limit);
-    PlanResult plan;
-    try {
-      plan = planner_->solve(request);
-    } catch (const std::exception& e) {
-      if (not_built(e)) GTEST_SKIP() << e.what();
-      throw;
-    }
+    const PlanResult plan = planner_->solve(request);
     expect_valid_plan(request, plan);
     // milp counts branch-and-bound nodes and may meet the time limit instead; none can prove
     // optimality here within 50 nodes.
