@@ -36,23 +36,6 @@ ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
   return reach[std::uniform_int_distribution<std::size_t>(0, reach.size() - 1)(rng)];
 }
 
-void expect_valid_plan(const PlanRequest& req, const PlanResult& r) {
-  ASSERT_FALSE(r.path.empty());
-  EXPECT_EQ(r.path.front(), req.source);
-  EXPECT_TRUE(req.dag->is_goal(r.path.back()));
-  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
-    const auto succ = req.dag->successors(r.path[i]);
-    EXPECT_NE(std::find(succ.begin(), succ.end(), r.path[i + 1]), succ.end()) << "step " << i;
-  }
-  // A DAG path spends energy(source) - energy(end) >= 0: it reaches the goal within the budget.
-  EXPECT_GE(req.dag->energy(r.path.back()), 0);
-  ASSERT_EQ(r.cells.size(), r.path.size());
-  const std::vector<double> R(req.rewards.begin(), req.rewards.end());
-  EXPECT_NEAR(test::coverage_by_definition(*req.grid, R, req.D, req.lambda, r.cells), r.objective, 1e-9);
-  EXPECT_GE(r.bound, r.objective - 1e-12);
-}
-
-
 TEST(Bnb, EqualsBruteForceOnRandomTinyInstances) {
   std::mt19937 rng(3);
   BnbPlanner bnb;  // one planner for all: its tables are reused between solves
@@ -64,7 +47,7 @@ TEST(Bnb, EqualsBruteForceOnRandomTinyInstances) {
     const PlanResult want = brute.solve(b.request(source));
     ASSERT_EQ(want.status, PlanStatus::optimal);
     const PlanResult got = bnb.solve(b.request(source));
-    expect_valid_plan(b.request(source), got);
+    test::expect_valid_plan(b.request(source), got);
     EXPECT_EQ(got.status, PlanStatus::optimal);
     EXPECT_NEAR(got.objective, want.objective, 1e-6);
     EXPECT_NEAR(got.bound, got.objective, 1e-6);
@@ -83,7 +66,7 @@ TEST(Bnb, StoppedSearchesKeepAnAdmissibleBound) {
     const Built b = build(rng, 4, 4, 6);
     const double best = brute.solve(b.request(b.dag.source())).objective;
     const PlanResult r = bnb.solve(b.request(b.dag.source(), 60, 1 + i % 7));
-    expect_valid_plan(b.request(b.dag.source()), r);
+    test::expect_valid_plan(b.request(b.dag.source()), r);
     EXPECT_GE(r.bound, best - 1e-9);
     EXPECT_LE(r.objective, best + 1e-9);
     if (r.status == PlanStatus::node_limit)
@@ -106,7 +89,7 @@ TEST(Bnb, EqualsCbcOnSmallInstances) {
     const PlanResult want = milp.solve(b.request(source));
     ASSERT_EQ(want.status, PlanStatus::optimal);
     const PlanResult got = bnb.solve(b.request(source));
-    expect_valid_plan(b.request(source), got);
+    test::expect_valid_plan(b.request(source), got);
     EXPECT_EQ(got.status, PlanStatus::optimal);
     EXPECT_NEAR(got.objective, want.objective, 1e-6);
   }
@@ -121,7 +104,7 @@ TEST(Bnb, EqualsCbcOnThePaperTableFirstSteps) {
     const auto step = first_step(c);
     const PlanResult want = milp.solve(step->request(60));
     const PlanResult got = bnb.solve(step->request(60));
-    expect_valid_plan(step->request(60), got);
+    test::expect_valid_plan(step->request(60), got);
     EXPECT_EQ(got.status, PlanStatus::optimal);
     EXPECT_NEAR(got.objective, want.objective, 1e-6);
   }
@@ -143,7 +126,7 @@ TEST(Bnb, WholeMissionsAgreeWithCbcAtEveryStep) {
       const PlanRequest req = mission.request(rewards);
       const PlanResult got = bnb.solve(req);
       const PlanResult want = milp.solve(req);
-      expect_valid_plan(req, got);
+      test::expect_valid_plan(req, got);
       ASSERT_EQ(got.status, PlanStatus::optimal);
       ASSERT_EQ(want.status, PlanStatus::optimal);
       EXPECT_NEAR(got.objective, want.objective, 1e-6);
@@ -160,7 +143,7 @@ TEST(Bnb, TinyTimeLimitOnALargeInstanceReturnsAValidPlan) {
   BnbPlanner bnb;
   const PlanRequest req = step->request(1e-4);
   const PlanResult r = bnb.solve(req);
-  expect_valid_plan(req, r);
+  test::expect_valid_plan(req, r);
   EXPECT_EQ(r.status, PlanStatus::time_limit);
   EXPECT_FALSE(r.proven_optimal());
   EXPECT_GE(r.bound, r.objective);
@@ -173,7 +156,7 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
   PlanRequest req = step->request(60);
   req.node_limit = 100;
   const PlanResult r = bnb.solve(req);
-  expect_valid_plan(req, r);
+  test::expect_valid_plan(req, r);
   EXPECT_EQ(r.status, PlanStatus::node_limit);
   EXPECT_LE(r.nodes_explored, 101);
   EXPECT_GE(r.bound, r.objective);
@@ -192,7 +175,7 @@ TEST(Bnb, WarmStartsKeepTheOptimumAndInvalidOnesAreIgnored) {
       PlanRequest req = b.request(b.dag.source());
       req.warm_start = *warm;
       const PlanResult got = bnb.solve(req);
-      expect_valid_plan(req, got);
+      test::expect_valid_plan(req, got);
       EXPECT_EQ(got.status, PlanStatus::optimal);
       EXPECT_NEAR(got.objective, want.objective, 1e-6);
     }
@@ -250,7 +233,7 @@ TEST(Bnb, EqualsBruteForceWithMoreSpareEnergy) {
     const Built b = build(rng, 4, 4, 8);
     const PlanResult want = brute.solve(b.request(b.dag.source()));
     const PlanResult got = bnb.solve(b.request(b.dag.source()));
-    expect_valid_plan(b.request(b.dag.source()), got);
+    test::expect_valid_plan(b.request(b.dag.source()), got);
     EXPECT_EQ(got.status, PlanStatus::optimal);
     EXPECT_NEAR(got.objective, want.objective, 1e-6);
   }

@@ -7,6 +7,7 @@
 
 #include "eisp/planners/brute_force_planner.h"
 #include "eisp/planners/milp_planner.h"
+#include "test_support.h"
 
 namespace eisp {
 namespace {
@@ -62,17 +63,6 @@ Instance random_instance(std::mt19937& rng) {
   return in;
 }
 
-void expect_valid_path(const ProductDag& dag, ProductNode source, const PlanResult& r) {
-  ASSERT_FALSE(r.path.empty());
-  EXPECT_EQ(r.path.front(), source);
-  EXPECT_TRUE(dag.is_goal(r.path.back()));
-  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
-    const auto succ = dag.successors(r.path[i]);
-    EXPECT_NE(std::find(succ.begin(), succ.end(), r.path[i + 1]), succ.end()) << "step " << i;
-  }
-  ASSERT_EQ(r.cells.size(), r.path.size());
-}
-
 TEST(Milp, MatchesBruteForceOnRandomTinyInstances) {
   std::mt19937 rng(20231);
   MilpPlanner milp;
@@ -89,7 +79,7 @@ TEST(Milp, MatchesBruteForceOnRandomTinyInstances) {
     const PlanResult expected = brute.solve(in.request(source));
     ASSERT_EQ(expected.status, PlanStatus::optimal);
     const PlanResult got = milp.solve(in.request(source));
-    expect_valid_path(in.dag, source, got);
+    test::expect_valid_plan(in.request(source), got);
     EXPECT_EQ(got.status, PlanStatus::optimal);
     EXPECT_NEAR(got.objective, expected.objective, 1e-6);
     EXPECT_GE(got.bound, got.objective - 1e-9);
@@ -150,8 +140,9 @@ Instance larger_instance(int n, int slack, unsigned seed) {
 TEST(Milp, TimeLimitReturnsAValidPathAndAnHonestBound) {
   const Instance in = larger_instance(10, 16, 5);
   MilpPlanner milp;
-  const PlanResult r = milp.solve(in.request(in.dag.source(), 0.05));
-  expect_valid_path(in.dag, in.dag.source(), r);
+  const PlanRequest req = in.request(in.dag.source(), 0.05);
+  const PlanResult r = milp.solve(req);
+  test::expect_valid_plan(req, r);
   EXPECT_GE(r.bound, r.objective);
   if (r.status != PlanStatus::optimal) {
     EXPECT_FALSE(r.proven_optimal());
@@ -181,8 +172,9 @@ TEST(Milp, NoTimeAtAllFallsBackOrKeepsTheWarmStart) {
 TEST(Milp, NodeLimitStopsTheSearch) {
   const Instance in = larger_instance(5, 4, 9);
   MilpPlanner milp;
-  const PlanResult r = milp.solve(in.request(in.dag.source(), 60, 1));
-  expect_valid_path(in.dag, in.dag.source(), r);
+  const PlanRequest req = in.request(in.dag.source(), 60, 1);
+  const PlanResult r = milp.solve(req);
+  test::expect_valid_plan(req, r);
   EXPECT_GE(r.bound, r.objective);
   EXPECT_NE(r.status, PlanStatus::time_limit);
 }
@@ -200,7 +192,7 @@ TEST(Milp, WarmStartKeepsTheOptimumAndBadOnesAreIgnored) {
       PlanRequest req = in.request(in.dag.source());
       req.warm_start = *warm;
       const PlanResult r = milp.solve(req);
-      expect_valid_path(in.dag, in.dag.source(), r);
+      test::expect_valid_plan(req, r);
       EXPECT_EQ(r.status, PlanStatus::optimal);
       EXPECT_NEAR(r.objective, expected.objective, 1e-6);
     }

@@ -23,20 +23,6 @@ double enumerate_best(const test::TinyInstance& t, const ProductDag& dag, Produc
   return best;
 }
 
-void expect_valid_plan(const ProductDag& dag, ProductNode source, const PlanResult& r) {
-  ASSERT_GE(r.path.size(), 1u);
-  EXPECT_EQ(r.path.front(), source);
-  EXPECT_TRUE(dag.is_goal(r.path.back()));
-  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
-    bool edge = false;
-    for (ProductNode w : dag.successors(r.path[i])) edge = edge || w == r.path[i + 1];
-    EXPECT_TRUE(edge) << "step " << i << " is not an edge";
-  }
-  ASSERT_EQ(r.cells.size(), r.path.size());
-  for (std::size_t i = 0; i < r.path.size(); ++i) EXPECT_EQ(r.cells[i], dag.cell(r.path[i]));
-  EXPECT_GE(r.bound, r.objective - 1e-9);
-}
-
 class PlannerContract : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PlannerContract, OptimumEqualsEnumerationOnTinyInstances) {
@@ -51,7 +37,7 @@ TEST_P(PlannerContract, OptimumEqualsEnumerationOnTinyInstances) {
     const PlanResult r = planner->solve(req);
     std::vector<CellId> cells;
     const double want = enumerate_best(t, dag, dag.source(), cells);
-    expect_valid_plan(dag, dag.source(), r);
+    test::expect_valid_plan(req, r);
     EXPECT_EQ(r.status, PlanStatus::optimal);
     EXPECT_TRUE(r.proven_optimal());
     EXPECT_NEAR(r.objective, want, 1e-6);
@@ -72,7 +58,7 @@ TEST_P(PlannerContract, PlansFromAnInnerNode) {
     PlanRequest req{&t.grid, &dag, v, t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
     const PlanResult r = planner->solve(req);
     std::vector<CellId> cells;
-    expect_valid_plan(dag, v, r);
+    test::expect_valid_plan(req, r);
     EXPECT_NEAR(r.objective, enumerate_best(t, dag, v, cells), 1e-6);
   }
 }

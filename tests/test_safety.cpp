@@ -79,30 +79,6 @@ std::vector<Case> cases() {
   return out;
 }
 
-// The plan is a path of the DAG from `source` to a goal node, its cells and objective are those
-// of that path, and its bound is a bound.
-void expect_valid_plan(const PlanRequest& request, const PlanResult& plan) {
-  const ProductDag& dag = *request.dag;
-  ASSERT_FALSE(plan.path.empty());
-  EXPECT_EQ(plan.path.front(), request.source);
-  for (std::size_t i = 0; i + 1 < plan.path.size(); ++i) {
-    bool edge = false;
-    for (ProductNode w : dag.successors(plan.path[i])) edge = edge || w == plan.path[i + 1];
-    ASSERT_TRUE(edge) << "move " << i << " of the plan is not an edge of the product DAG";
-  }
-  EXPECT_TRUE(dag.is_goal(plan.path.back()));
-  EXPECT_EQ(plan.cells, path_cells(dag, plan.path));
-  const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
-  EXPECT_NEAR(plan.objective, coverage.objective(plan.cells), 1e-6 * (1 + std::abs(plan.objective)));
-  EXPECT_TRUE(std::isfinite(plan.bound));
-  EXPECT_GE(plan.bound, plan.objective - 1e-9);
-  if (plan.status == PlanStatus::optimal) {
-    EXPECT_NEAR(plan.bound, plan.objective, 1e-6 * (1 + plan.objective));
-  }
-}
-
-// Backends still being written throw "not built yet"; their tests are skipped until they land.
-
 class Safety : public testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
@@ -159,7 +135,7 @@ TEST_P(Safety, TinyTimeLimitReturnsAValidPlanWithABound) {
   Mission mission(scenario_);
   const PlanRequest request = first_request(mission, kTinyTimeLimit, INT64_MAX);
   const PlanResult plan = planner_->solve(request);
-  expect_valid_plan(request, plan);
+  test::expect_valid_plan(request, plan);
   // 900 cells with 40 spare energy cannot be solved to optimality in 0.1 ms.
   EXPECT_TRUE(plan.status == PlanStatus::time_limit || plan.status == PlanStatus::fallback)
       << to_string(plan.status);
@@ -176,7 +152,7 @@ TEST_P(Safety, NodeLimitReturnsAValidPlanWithABound) {
     // The time limit only keeps a backend that ignores node limits from taking long.
     const PlanRequest request = first_request(mission, 0.5, limit);
     const PlanResult plan = planner_->solve(request);
-    expect_valid_plan(request, plan);
+    test::expect_valid_plan(request, plan);
     // milp counts branch-and-bound nodes and may meet the time limit instead; none can prove
     // optimality here within 50 nodes.
     EXPECT_FALSE(plan.proven_optimal()) << to_string(plan.status);
@@ -206,7 +182,7 @@ TEST(SafetyFallback, BruteWithNodeLimitOneFallsBackToALeastEnergyPath) {
   request.node_limit = 1;
   const PlanResult plan = make_planner("brute")->solve(request);
   EXPECT_EQ(plan.status, PlanStatus::fallback);
-  expect_valid_plan(request, plan);
+  test::expect_valid_plan(request, plan);
   // A least-energy path: its motion energy is E_goal.
   EXPECT_EQ(mission.dag().energy(plan.path.front()) - mission.dag().energy(plan.path.back()),
             s.grid.least_energy_to(s.goal)[s.start]);

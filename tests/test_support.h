@@ -1,6 +1,9 @@
 // Shared fixtures of the tests: the Mars scenario, small random worlds, an independent J.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -8,6 +11,7 @@
 #include <vector>
 
 #include "eisp/grid.h"
+#include "eisp/planner.h"
 #include "eisp/product_dag.h"
 #include "eisp/scenario.h"
 #include "eisp/scenario_io.h"
@@ -30,6 +34,30 @@ inline double coverage_by_definition(const Grid& g, const std::vector<double>& R
     J += best;
   }
   return J;
+}
+
+// The contract every backend's answer meets: a product-DAG path from the request's source to a
+// goal node, its cells, its J (by the definition above) and a finite bound >= J, equal to J when
+// the status is optimal.
+inline void expect_valid_plan(const PlanRequest& req, const PlanResult& r) {
+  const ProductDag& dag = *req.dag;
+  ASSERT_FALSE(r.path.empty());
+  EXPECT_EQ(r.path.front(), req.source);
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+    const auto succ = dag.successors(r.path[i]);
+    ASSERT_NE(std::find(succ.begin(), succ.end(), r.path[i + 1]), succ.end())
+        << "move " << i << " of the plan is not an edge of the product DAG";
+  }
+  EXPECT_TRUE(dag.is_goal(r.path.back()));
+  EXPECT_EQ(r.cells, path_cells(dag, r.path));
+  const std::vector<double> R(req.rewards.begin(), req.rewards.end());
+  const double J = coverage_by_definition(*req.grid, R, req.D, req.lambda, r.cells);
+  EXPECT_NEAR(r.objective, J, 1e-9);
+  EXPECT_TRUE(std::isfinite(r.bound));
+  EXPECT_GE(r.bound, r.objective - 1e-12);
+  if (r.status == PlanStatus::optimal) {
+    EXPECT_NEAR(r.bound, r.objective, 1e-6 * (1 + std::abs(r.objective)));
+  }
 }
 
 // A small random planning instance: grid with blocks and costs, start, goal, energy, rewards.
