@@ -2,9 +2,13 @@
 // CBC step by step, and stopped searches return valid plans with admissible bounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <random>
 
+#include "eisp/coverage.h"
 #include "eisp/mission.h"
+#include "eisp/planners/bnb_bound.h"
 #include "eisp/planners/bnb_planner.h"
 #include "eisp/planners/bnb_runtime_instances.h"
 #include "eisp/planners/bnb_seen_table.h"
@@ -30,69 +34,79 @@ Built build(std::mt19937& rng, int rows, int cols, int max_spare) {
   return b;
 }
 
+// The default staging, and one that runs the Lagrangian stage (multipliers, beam search) from
+// the start: the small instances below are otherwise proven before it begins.
+struct Variant {
+  const char* name;
+  BnbPlanner::Settings settings;
+};
+const Variant kVariants[] = {{"default", {}}, {"lagrangian", {.warmup_nodes = 0}}};
+
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
   const auto reach = dag.reachable_from(dag.source());
   return reach[std::uniform_int_distribution<std::size_t>(0, reach.size() - 1)(rng)];
 }
 
-TEST(Bnb, EqualsBruteForceOnRandomTinyInstances) {
-  std::mt19937 rng(3);
-  BnbPlanner bnb;  // one planner for all: its tables are reused between solves
-  BruteForcePlanner brute;
-  for (int i = 0; i < 300; ++i) {
-    SCOPED_TRACE("instance " + std::to_string(i));
-    const Built b = build(rng, 3 + i % 2, 3 + (i / 2) % 2, 5);
-    const ProductNode source = i % 3 == 2 ? some_source(b.dag, rng) : b.dag.source();
-    const PlanResult want = brute.solve(b.request(source));
-    ASSERT_EQ(want.status, PlanStatus::optimal);
-    const PlanResult got = bnb.solve(b.request(source));
-    test::expect_valid_plan(b.request(source), got);
-    EXPECT_EQ(got.status, PlanStatus::optimal);
-    EXPECT_NEAR(got.objective, want.objective, 1e-6);
-    EXPECT_NEAR(got.bound, got.objective, 1e-6);
-    EXPECT_GT(got.nodes_explored, 0);
+// For both variants, one planner each (its tables are reused between solves): bnb's optimum
+// equals the reference's on `count` instances of make(rng, i), which returns the instance and
+// the node to plan from.
+template <class Make>
+void expect_agreement(Planner& reference, std::uint32_t seed, int count, Make make) {
+  for (const Variant& variant : kVariants) {
+    SCOPED_TRACE(variant.name);
+    std::mt19937 rng(seed);
+    BnbPlanner bnb(variant.settings);
+    for (int i = 0; i < count; ++i) {
+      SCOPED_TRACE("instance " + std::to_string(i));
+      const auto [b, source] = make(rng, i);
+      test::expect_same_optimum(reference, bnb, b.request(source));
+    }
   }
+}
+
+TEST(Bnb, EqualsBruteForceOnRandomTinyInstances) {
+  BruteForcePlanner brute;
+  expect_agreement(brute, 3, 300, [](std::mt19937& rng, int i) {
+    Built b = build(rng, 3 + i % 2, 3 + (i / 2) % 2, 5);
+    const ProductNode source = i % 3 == 2 ? some_source(b.dag, rng) : b.dag.source();
+    return std::pair{std::move(b), source};
+  });
 }
 
 TEST(Bnb, StoppedSearchesKeepAnAdmissibleBound) {
   // With a node limit the bound must still be >= the true optimum (found by brute force).
-  std::mt19937 rng(11);
-  BnbPlanner bnb;
-  BruteForcePlanner brute;
-  int stopped = 0;
-  for (int i = 0; i < 200; ++i) {
-    SCOPED_TRACE("instance " + std::to_string(i));
-    const Built b = build(rng, 4, 4, 6);
-    const double best = brute.solve(b.request(b.dag.source())).objective;
-    const PlanResult r = bnb.solve(b.request(b.dag.source(), 60, 1 + i % 7));
-    test::expect_valid_plan(b.request(b.dag.source()), r);
-    EXPECT_GE(r.bound, best - 1e-9);
-    EXPECT_LE(r.objective, best + 1e-9);
-    if (r.status == PlanStatus::node_limit)
-      ++stopped;
-    else
-      EXPECT_NEAR(r.objective, best, 1e-6);
+  for (const Variant& variant : kVariants) {
+    SCOPED_TRACE(variant.name);
+    std::mt19937 rng(11);
+    BnbPlanner bnb(variant.settings);
+    BruteForcePlanner brute;
+    int stopped = 0;
+    for (int i = 0; i < 200; ++i) {
+      SCOPED_TRACE("instance " + std::to_string(i));
+      const Built b = build(rng, 4, 4, 6);
+      const double best = brute.solve(b.request(b.dag.source())).objective;
+      const PlanResult r = bnb.solve(b.request(b.dag.source(), 60, 1 + i % 7));
+      test::expect_valid_plan(b.request(b.dag.source()), r);
+      EXPECT_GE(r.bound, best - 1e-9);
+      EXPECT_LE(r.objective, best + 1e-9);
+      if (r.status == PlanStatus::node_limit)
+        ++stopped;
+      else
+        EXPECT_NEAR(r.objective, best, 1e-6);
+    }
+    EXPECT_GT(stopped, 20);
   }
-  EXPECT_GT(stopped, 20);
 }
 
 TEST(Bnb, EqualsCbcOnSmallInstances) {
-  std::mt19937 rng(5);
-  BnbPlanner bnb;
   MilpPlanner milp;
-  for (int i = 0; i < 60; ++i) {
-    SCOPED_TRACE("instance " + std::to_string(i));
+  expect_agreement(milp, 5, 60, [](std::mt19937& rng, int i) {
     Built b = build(rng, 5, 5 + i % 2, 4);
     b.t.D = 2;  // the sensing range of the Mars scenarios
     const ProductNode source = i % 4 == 3 ? some_source(b.dag, rng) : b.dag.source();
-    const PlanResult want = milp.solve(b.request(source));
-    ASSERT_EQ(want.status, PlanStatus::optimal);
-    const PlanResult got = bnb.solve(b.request(source));
-    test::expect_valid_plan(b.request(source), got);
-    EXPECT_EQ(got.status, PlanStatus::optimal);
-    EXPECT_NEAR(got.objective, want.objective, 1e-6);
-  }
+    return std::pair{std::move(b), source};
+  });
 }
 
 TEST(Bnb, EqualsCbcOnThePaperTableFirstSteps) {
@@ -102,11 +116,7 @@ TEST(Bnb, EqualsCbcOnThePaperTableFirstSteps) {
     if (c.n > 5) continue;  // CBC takes seconds beyond 5x5
     SCOPED_TRACE(c.label());
     const auto step = first_step(c);
-    const PlanResult want = milp.solve(step->request(60));
-    const PlanResult got = bnb.solve(step->request(60));
-    test::expect_valid_plan(step->request(60), got);
-    EXPECT_EQ(got.status, PlanStatus::optimal);
-    EXPECT_NEAR(got.objective, want.objective, 1e-6);
+    test::expect_same_optimum(milp, bnb, step->request(60));
   }
 }
 
@@ -225,18 +235,124 @@ TEST(BnbSeenTable, KeysAreExactAndGenerationsForget) {
 
 TEST(Bnb, EqualsBruteForceWithMoreSpareEnergy) {
   // Larger spare energy: several aspiration passes and many repeated states.
-  std::mt19937 rng(17);
-  BnbPlanner bnb;
   BruteForcePlanner brute;
+  expect_agreement(brute, 17, 40, [](std::mt19937& rng, int) {
+    Built b = build(rng, 4, 4, 8);
+    const ProductNode source = b.dag.source();
+    return std::pair{std::move(b), source};
+  });
+}
+
+// The Lagrangian bound (bnb_bound.h): a plan's coverage is at most the root's + the unreached
+// levels' shares nu + the sum over its moves of their credits less nu, for any nu in [0, Delta].
+TEST(BnbBound, CreditsOfAStraightCorridorAddUpToItsCoverage) {
+  // 1x6 corridor, R = 1, D = 2, lambda = 0.5, energy 5: the only plan walks 0..5 and sees every
+  // cell at distance 0 (J = 6). The root sees 1 + 0.5 + 0.25; the first four moves credit
+  // Delta = 0.5, 0.25, 0.25 of the cells 1, 2, 3 ahead (1.0 each, the last two lose the cells
+  // beyond the end: 0.75, 0.5). With nu = 0 off the root's levels the bound is exact.
+  Grid grid(1, 6);
+  const ProductDag dag = ProductDag::build(grid, 0, 5, 5);
+  const std::vector<double> R(6, 1.0);
+  const PlanRequest request{&grid, &dag, dag.source(), R, 2, 0.5, 10, INT64_MAX, {}};
+  BnbPlanner::Tables t;
+  bnb_bound::build(request, t);
+  EXPECT_NEAR(bnb_bound::root_bound(request, t), 1.0 + 1.0 + 1.0 + 0.75 + 0.5, 1e-12);
+  const PlanResult r = BnbPlanner({.warmup_nodes = 0}).solve(request);
+  EXPECT_NEAR(r.objective, 6.0, 1e-12);
+  EXPECT_NEAR(r.bound, 6.0, 1e-12);
+}
+
+TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int walks = 0;
+  for (int i = 0; i < 60; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 3 + i % 4, 3 + (i / 4) % 4, 10);
+    const PlanRequest request = b.request(b.dag.source());
+    BnbPlanner::Tables t;
+    bnb_bound::build(request, t);
+    for (double& nu : t.nu) nu = 0;
+    for (std::size_t k = 0; k < t.nu.size(); ++k) t.nu[k] = (i % 3 == 0 ? 0.0 : unit(rng)) * t.delta[k];
+    bnb_bound::rebuild(request, t);
+    const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
+    const CellId root = b.dag.cell(b.dag.source());
+    const double J0 = coverage.objective(std::vector<CellId>{root});
+    const double to_go = t.to_go[static_cast<std::size_t>(b.dag.source()) * bnb_bound::kSlots + bnb_bound::kNoSlot];
+    const double shares = bnb_bound::root_bound(request, t) - to_go;
+    EXPECT_GE(shares, -1e-12);
+    for (int w = 0; w < 50; ++w) {  // random plans of the DAG
+      std::vector<CellId> cells{root};
+      ProductNode v = b.dag.source();
+      int slot = bnb_bound::kNoSlot;
+      double credits = 0;
+      while (!b.dag.is_goal(v)) {
+        const auto succ = b.dag.successors(v);
+        ASSERT_FALSE(succ.empty());
+        const ProductNode next = succ[std::uniform_int_distribution<std::size_t>(0, succ.size() - 1)(rng)];
+        const int m = bnb_bound::move_direction(b.dag.cell(v), b.dag.cell(next), b.t.grid.cols());
+        credits += t.move_gain[(static_cast<std::size_t>(b.dag.cell(next)) * 4 + m) * bnb_bound::kSlots + slot];
+        v = next, slot = m;
+        cells.push_back(b.dag.cell(v));
+      }
+      EXPECT_LE(coverage.objective(cells), J0 + shares + credits + 1e-9);
+      EXPECT_LE(credits, to_go + 1e-9);  // the DP's value is the best sum of credits
+      ++walks;
+    }
+  }
+  EXPECT_EQ(walks, 3000);
+}
+
+TEST(BnbBound, TighteningLowersTheRootBoundAndKeepsItAboveTheOptimum) {
+  std::mt19937 rng(31);
+  BruteForcePlanner brute;
+  int lowered = 0;
   for (int i = 0; i < 40; ++i) {
     SCOPED_TRACE("instance " + std::to_string(i));
     const Built b = build(rng, 4, 4, 8);
-    const PlanResult want = brute.solve(b.request(b.dag.source()));
-    const PlanResult got = bnb.solve(b.request(b.dag.source()));
-    test::expect_valid_plan(b.request(b.dag.source()), got);
-    EXPECT_EQ(got.status, PlanStatus::optimal);
-    EXPECT_NEAR(got.objective, want.objective, 1e-6);
+    const PlanRequest request = b.request(b.dag.source());
+    const PlanResult best = brute.solve(request);
+    const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
+    const double J0 = coverage.objective(std::vector<CellId>{b.dag.cell(b.dag.source())});
+    BnbPlanner::Tables t;
+    bnb_bound::build(request, t);
+    const double before = bnb_bound::root_bound(request, t);
+    int plans = 0;
+    const double after = bnb_bound::tighten(
+        request, t, 0.0, 50, std::chrono::steady_clock::time_point::max(), [&](std::span<const ProductNode> plan) {
+          // every DP plan is a plan of the DAG, no better than the optimum
+          test::expect_plan_of_dag(b.dag, b.dag.source(), plan);
+          EXPECT_LE(coverage.objective(path_cells(b.dag, plan)), best.objective + 1e-9);
+          ++plans;
+          return 0.0;
+        });
+    EXPECT_GT(plans, 0);
+    EXPECT_LE(after, before + 1e-12);
+    EXPECT_NEAR(after, bnb_bound::root_bound(request, t), 1e-9);  // the tables hold the best multipliers
+    EXPECT_GE(J0 + after, best.objective - 1e-9);
+    if (after < before - 1e-6) ++lowered;
   }
+  EXPECT_GT(lowered, 10);
+}
+
+TEST(Bnb, ProvesTheTwentyByTwentyFirstStepWithSpareEnergy30) {
+  // The optimum 13.001675 was first proven by the search without the Lagrangian bound
+  // (350M nodes, 67 s); the Lagrangian bound lowers the root bound from 13.548 to ~13.07.
+  const auto step = first_step({20, 37 + 30});
+  const PlanRequest req = step->request(120);
+  BnbPlanner::Tables t;
+  bnb_bound::build(req, t);
+  const Coverage coverage(step->scenario.grid, req.rewards, req.D, req.lambda);
+  const double J0 = coverage.objective(std::vector<CellId>{req.dag->cell(req.source)});
+  EXPECT_NEAR(J0 + bnb_bound::root_bound(req, t), 13.548, 5e-4);
+  const double tightened = J0 + bnb_bound::tighten(req, t, 0.0, 100, std::chrono::steady_clock::time_point::max(),
+                                                   [](std::span<const ProductNode>) { return 0.0; });
+  EXPECT_LT(tightened, 13.2);
+  EXPECT_GE(tightened, 13.001675 - 1e-6);
+  const PlanResult r = BnbPlanner().solve(req);
+  test::expect_valid_plan(req, r);
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_NEAR(r.objective, 13.001675, 1e-6);
 }
 
 TEST(Bnb, IsTheDefaultBackend) {

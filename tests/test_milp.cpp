@@ -18,18 +18,21 @@ struct Instance {
   std::vector<double> rewards;
   int D = 0;
   double lambda = 0.5;
-  PlanRequest request(ProductNode source, double time_limit = 60,
-                      std::int64_t node_limit = INT64_MAX) const {
+  PlanRequest request(ProductNode source, double time_limit = 60, std::int64_t node_limit = INT64_MAX) const {
     return PlanRequest{&grid, &dag, source, rewards, D, lambda, time_limit, node_limit, {}};
   }
 };
 
 double random_reward(std::mt19937& rng) {
   switch (std::uniform_int_distribution<int>(0, 3)(rng)) {
-    case 0: return -1;
-    case 1: return 0;
-    case 2: return 0.1;
-    default: return std::uniform_real_distribution<double>(0.5, 8)(rng);
+    case 0:
+      return -1;
+    case 1:
+      return 0;
+    case 2:
+      return 0.1;
+    default:
+      return std::uniform_real_distribution<double>(0.5, 8)(rng);
   }
 }
 
@@ -76,14 +79,7 @@ TEST(Milp, MatchesBruteForceOnRandomTinyInstances) {
       const auto reach = in.dag.reachable_from(source);
       source = reach[std::uniform_int_distribution<std::size_t>(0, reach.size() - 1)(rng)];
     }
-    const PlanResult expected = brute.solve(in.request(source));
-    ASSERT_EQ(expected.status, PlanStatus::optimal);
-    const PlanResult got = milp.solve(in.request(source));
-    test::expect_valid_plan(in.request(source), got);
-    EXPECT_EQ(got.status, PlanStatus::optimal);
-    EXPECT_NEAR(got.objective, expected.objective, 1e-6);
-    EXPECT_GE(got.bound, got.objective - 1e-9);
-    EXPECT_LE(got.bound - got.objective, 1e-6);
+    test::expect_same_optimum(brute, milp, in.request(source));
   }
 }
 
@@ -104,9 +100,9 @@ TEST(Milp, ModelSizeOnHandCountedCorridor) {
   ASSERT_EQ(in.dag.edge_count(), 5);
   MilpPlanner milp;
   const PlanResult r = milp.solve(in.request(in.dag.source()));
-  EXPECT_EQ(r.binaries, 5 + 2);                  // edges + two goal nodes to t
-  EXPECT_EQ(r.continuous, 3 + (2 + 3 + 2));      // y per cell + o_{c,v} with |c-v| <= 1
-  EXPECT_EQ(r.constraints, (6 + 1) + 3 + 7 + 3); // flow + y + o <= y + sum_v o <= 1
+  EXPECT_EQ(r.binaries, 5 + 2);                   // edges + two goal nodes to t
+  EXPECT_EQ(r.continuous, 3 + (2 + 3 + 2));       // y per cell + o_{c,v} with |c-v| <= 1
+  EXPECT_EQ(r.constraints, (6 + 1) + 3 + 7 + 3);  // flow + y + o <= y + sum_v o <= 1
   EXPECT_EQ(r.status, PlanStatus::optimal);
   EXPECT_NEAR(r.objective, 3.0, 1e-9);
   EXPECT_NEAR(r.bound, 3.0, 1e-6);

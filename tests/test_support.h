@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,9 @@
 
 namespace eisp::test {
 
-inline Scenario mars() { return read_scenario(std::string(EISP_SCENARIOS) + "/mars.json"); }
+inline Scenario mars() {
+  return read_scenario(std::string(EISP_SCENARIOS) + "/mars.json");
+}
 
 // J computed from its definition (SPEC §3.4), independently of eisp::Coverage.
 inline double coverage_by_definition(const Grid& g, const std::vector<double>& R, int D, double lambda,
@@ -39,16 +42,22 @@ inline double coverage_by_definition(const Grid& g, const std::vector<double>& R
 // The contract every backend's answer meets: a product-DAG path from the request's source to a
 // goal node, its cells, its J (by the definition above) and a finite bound >= J, equal to J when
 // the status is optimal.
+// `path` is a plan of the DAG: from `source` along its edges to a goal node.
+inline void expect_plan_of_dag(const ProductDag& dag, ProductNode source, std::span<const ProductNode> path) {
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), source);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const auto succ = dag.successors(path[i]);
+    ASSERT_NE(std::find(succ.begin(), succ.end(), path[i + 1]), succ.end())
+        << "move " << i << " of the plan is not an edge of the product DAG";
+  }
+  EXPECT_TRUE(dag.is_goal(path.back()));
+}
+
 inline void expect_valid_plan(const PlanRequest& req, const PlanResult& r) {
   const ProductDag& dag = *req.dag;
   ASSERT_FALSE(r.path.empty());
-  EXPECT_EQ(r.path.front(), req.source);
-  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
-    const auto succ = dag.successors(r.path[i]);
-    ASSERT_NE(std::find(succ.begin(), succ.end(), r.path[i + 1]), succ.end())
-        << "move " << i << " of the plan is not an edge of the product DAG";
-  }
-  EXPECT_TRUE(dag.is_goal(r.path.back()));
+  expect_plan_of_dag(dag, req.source, r.path);
   EXPECT_EQ(r.cells, path_cells(dag, r.path));
   const std::vector<double> R(req.rewards.begin(), req.rewards.end());
   const double J = coverage_by_definition(*req.grid, R, req.D, req.lambda, r.cells);
@@ -58,6 +67,17 @@ inline void expect_valid_plan(const PlanRequest& req, const PlanResult& r) {
   if (r.status == PlanStatus::optimal) {
     EXPECT_NEAR(r.bound, r.objective, 1e-6 * (1 + std::abs(r.objective)));
   }
+}
+
+// Solves `req` with both planners: `reference` must prove its optimum, `tested` must return a
+// valid plan, proven optimal, with the same objective.
+inline void expect_same_optimum(Planner& reference, Planner& tested, const PlanRequest& req) {
+  const PlanResult want = reference.solve(req);
+  ASSERT_EQ(want.status, PlanStatus::optimal);
+  const PlanResult got = tested.solve(req);
+  expect_valid_plan(req, got);
+  EXPECT_EQ(got.status, PlanStatus::optimal);
+  EXPECT_NEAR(got.objective, want.objective, 1e-6);
 }
 
 // A small random planning instance: grid with blocks and costs, start, goal, energy, rewards.

@@ -51,9 +51,10 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   t.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
 }
 
-// Splits the cells with R > 0: the high-reward ones (well above the most common reward, which is
-// the unobserved cells' one) are bounded by their capacity, the others by the DP. Any split is
-// admissible: each cell's increase of J is bounded by one of the two.
+// Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
+// one): the DP could collect them again after every loop, so their multipliers start at 1 (the
+// bound then counts their capacity, not their credits), and the search counts their shares only
+// while a cell within D of them is still reachable with the energy left (high_need).
 void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   constexpr std::size_t kMaxHigh = 48;
   const Grid& grid = *request.grid;
@@ -101,40 +102,81 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   }
 }
 
-// move_gain[z][m][s]: for a move into z in direction m from y, y entered in direction s from p
-// (4: no p), the sum over c seen from z of max(0, w(c,z) - max(w(c,y), w(c,p))). Measured
-// against the last two cells only, the gain bounds the true gain of the move (issue 3), and it
-// depends on cells alone. (A third cell back adds nothing: on the grid, what it sees of z's
-// neighbourhood is seen at least as closely from y or p; measured, identical bounds.)
-void build_move_gains(const Grid& grid, BnbPlanner::Tables& t) {
-  const int D = t.D;
+// The cells a move credits. For a move into z in direction m from y, y entered in direction s
+// from p (kNoSlot: no p), the gain measured against the last two cells (issue 3),
+// sum over c seen from z of max(0, w(c,z) - max(w(c,y), w(c,p))), is on the grid exactly
+// sum of Delta(c, d) over the cells c at distance d of z with |c - y| = d + 1 and |c - p| = d + 2
+// (distances change by one per move and weights fall with distance): the move *credits* level
+// d of c. Every level a path reaches (its least distance to c, and the levels between it and
+// its first view) is credited at least once, at the move that first reaches it, so the credits
+// bound J; loops credit a level again.
+template <class F>
+void for_each_credit(const Grid& grid, const BnbPlanner::Tables& t, CellId z, int m, int s, F&& f) {
+  const Cell zc = grid.cell(z);
+  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
+  const bool has_p = s != kNoSlot;
+  const int pr = has_p ? yr - kRowStep[s] : 0, pcol = has_p ? ycol - kColStep[s] : 0;
+  for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
+    const CellId c = t.term_cell[k];
+    const Cell cc = grid.cell(c);
+    const int d = t.term_dist[k];
+    if (std::abs(cc.row - yr) + std::abs(cc.col - ycol) != d + 1) continue;
+    if (has_p && std::abs(cc.row - pr) + std::abs(cc.col - pcol) != d + 2) continue;
+    f(c, d);
+  }
+}
+
+// Whether the move (z, m, s) exists on this grid: y = z - step(m) and p = y - step(s) are free.
+bool move_exists(const Grid& grid, CellId z, int m, int s) {
+  const Cell zc = grid.cell(z);
+  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
+  if (!grid.inside(yr, ycol) || grid.blocked(grid.id(yr, ycol))) return false;
+  if (s == kNoSlot) return true;
+  const int pr = yr - kRowStep[s], pcol = ycol - kColStep[s];
+  return grid.inside(pr, pcol) && grid.free(grid.id(pr, pcol));
+}
+
+// Delta(c, d) = w(c, d) - w(c, d + 1): what reaching level d of c adds to J.
+double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
+  const std::size_t base = static_cast<std::size_t>(c) * (t.D + 1);
+  return t.weight[base + d] - (d < t.D ? t.weight[base + d + 1] : 0.0);
+}
+
+// The levels each move credits, as indices c * (D + 1) + d, once per step, and the moves' gains
+// at the current multipliers (build_move_gains, fused).
+void build_credits(const Grid& grid, BnbPlanner::Tables& t) {
+  t.delta.resize(t.weight.size());
+  for (CellId c = 0; c < grid.size(); ++c)
+    for (int d = 0; d <= t.D; ++d) t.delta[static_cast<std::size_t>(c) * (t.D + 1) + d] = level_delta(t, c, d);
+  t.credit_first.assign(1, 0);
+  t.credit_level.clear();
   t.move_gain.assign(static_cast<std::size_t>(grid.size()) * 4 * kSlots, 0.0);
-  auto w = [&](CellId c, int row, int col) {
-    const Cell at = grid.cell(c);
-    const int d = std::abs(at.row - row) + std::abs(at.col - col);
-    return d <= D ? t.weight[static_cast<std::size_t>(c) * (D + 1) + d] : 0.0;
-  };
   for (CellId z = 0; z < grid.size(); ++z) {
-    if (grid.blocked(z)) continue;
-    const Cell zc = grid.cell(z);
     for (int m = 0; m < 4; ++m) {
-      const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
-      if (!grid.inside(yr, ycol) || grid.blocked(grid.id(yr, ycol))) continue;
       for (int s = 0; s < kSlots; ++s) {
-        const int pr = s == kNoSlot ? -1 : yr - kRowStep[s], pcol = s == kNoSlot ? -1 : ycol - kColStep[s];
-        const bool has_p = s != kNoSlot && grid.inside(pr, pcol) && grid.free(grid.id(pr, pcol));
-        if (s != kNoSlot && !has_p) continue;
         double gain = 0;
-        for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
-          const CellId c = t.term_cell[k];
-          if (t.high_index[c] >= 0) continue;
-          double before = w(c, yr, ycol);
-          if (has_p) before = std::max(before, w(c, pr, pcol));
-          gain += std::max(0.0, t.weight[static_cast<std::size_t>(c) * (D + 1) + t.term_dist[k]] - before);
-        }
-        t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + s] = gain;
+        if (grid.free(z) && move_exists(grid, z, m, s))
+          for_each_credit(grid, t, z, m, s, [&](CellId c, int d) {
+            const auto level = static_cast<std::int32_t>(c * (t.D + 1) + d);
+            t.credit_level.push_back(level);
+            gain += t.delta[level] - t.nu[level];
+          });
+        t.move_gain[t.credit_first.size() - 1] = gain;
+        t.credit_first.push_back(static_cast<std::int32_t>(t.credit_level.size()));
       }
     }
+  }
+}
+
+// move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
+void build_move_gains(BnbPlanner::Tables& t) {
+  const std::size_t moves = t.credit_first.size() - 1;
+  t.move_gain.resize(moves);
+  for (std::size_t i = 0; i < moves; ++i) {
+    double gain = 0;
+    for (std::int32_t k = t.credit_first[i]; k < t.credit_first[i + 1]; ++k)
+      gain += t.delta[t.credit_level[k]] - t.nu[t.credit_level[k]];
+    t.move_gain[i] = gain;
   }
 }
 
@@ -159,13 +201,139 @@ void build_to_go(const PlanRequest& request, BnbPlanner::Tables& t) {
   }
 }
 
+// nu_prefix[c][k] = sum of nu(c, l) over l < k: the Lagrange share of the levels of c a state
+// whose nearest distance to c is k has not reached.
+void build_prefix(BnbPlanner::Tables& t) {
+  const int D = t.D, cells = static_cast<int>(t.nearest.size());
+  t.nu_prefix.assign(static_cast<std::size_t>(cells) * (D + 2), 0.0);
+  for (CellId c = 0; c < cells; ++c)
+    for (int l = 0; l <= D; ++l)
+      t.nu_prefix[static_cast<std::size_t>(c) * (D + 2) + l + 1] =
+          t.nu_prefix[static_cast<std::size_t>(c) * (D + 2) + l] + t.nu[static_cast<std::size_t>(c) * (D + 1) + l];
+}
+
+// Least distance of each cell to the source's cell (D + 1 beyond D): the levels the root has.
+std::vector<std::int8_t> root_nearest(const PlanRequest& request, const BnbPlanner::Tables& t) {
+  std::vector<std::int8_t> nearest(t.nearest.size(), static_cast<std::int8_t>(t.D + 1));
+  const CellId r = request.dag->cell(request.source);
+  for (int k = t.term_first[r]; k < t.term_first[r + 1]; ++k) nearest[t.term_cell[k]] = t.term_dist[k];
+  return nearest;
+}
+
+// The DP's best plan from the source (following to_go) into `plan`, and how often it credits
+// each level into `credits`.
+void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::vector<ProductNode>& plan,
+                  std::vector<std::int32_t>& credits) {
+  const ProductDag& dag = *request.dag;
+  std::fill(credits.begin(), credits.end(), 0);
+  plan.assign(1, request.source);
+  ProductNode v = request.source;
+  int slot = kNoSlot;
+  while (!dag.is_goal(v)) {
+    ProductNode next = kNoNode;
+    int next_slot = kNoSlot;
+    double best = kNegInf;
+    for (ProductNode w : dag.successors(v)) {
+      const int m = move_direction(dag.cell(v), dag.cell(w), t.cols);
+      const double got = t.move_gain[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * kSlots + slot] +
+                         t.to_go[static_cast<std::size_t>(w) * kSlots + m];
+      if (got > best) best = got, next = w, next_slot = m;
+    }
+    const std::size_t move = (static_cast<std::size_t>(dag.cell(next)) * 4 + next_slot) * kSlots + slot;
+    for (std::int32_t k = t.credit_first[move]; k < t.credit_first[move + 1]; ++k) ++credits[t.credit_level[k]];
+    v = next, slot = next_slot;
+    plan.push_back(v);
+  }
+}
+
 }  // namespace
+
+void rebuild(const PlanRequest& request, BnbPlanner::Tables& t) {
+  build_prefix(t);
+  build_move_gains(t);
+  build_to_go(request, t);
+}
 
 void build(const PlanRequest& request, BnbPlanner::Tables& t) {
   build_terms(request, t);
   build_high(request, t);
-  build_move_gains(*request.grid, t);
+  // Levels the root has already reached are never reached again: their credits are pure
+  // overcount, so their multiplier is 1 (nu = Delta) from the start. So are the high cells'
+  // (build_high); the others start at 0.
+  const auto nearest = root_nearest(request, t);
+  t.nu.assign(t.weight.size(), 0.0);
+  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
+    for (int l = t.high_index[c] >= 0 ? 0 : nearest[c]; l <= t.D; ++l)
+      t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = level_delta(t, c, l);
+  build_credits(*request.grid, t);
+  build_prefix(t);
   build_to_go(request, t);
+}
+
+double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
+  const auto nearest = root_nearest(request, t);
+  double M = 0;
+  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
+    M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
+  return M + t.to_go[static_cast<std::size_t>(request.source) * kSlots + kNoSlot];
+}
+
+// Subgradient descent on the multipliers: Polyak steps theta (L - target) / |g|^2, theta halved
+// after kStall iterations without improvement. The subgradient of root_bound in nu(c, d) is
+// 1 - (times the DP's best plan credits level d of c), over the levels the root has not reached.
+double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
+               std::chrono::steady_clock::time_point deadline,
+               const std::function<double(std::span<const ProductNode>)>& on_plan) {
+  // Measured on the 10x10..20x20 first steps at spare energy 16..30: a large first step
+  // (the target is the incumbent's, often well below the optimum) and patience of 5.
+  constexpr double kFirstTheta = 4.0;
+  constexpr int kStall = 5;
+  constexpr double kMinTheta = 1e-4;
+  constexpr double kClose = 1e-4;  // stop when the bound is this close to the target (relative)
+  const auto nearest = root_nearest(request, t);
+  const int D = t.D, cells = static_cast<int>(nearest.size());
+  std::vector<double> best_nu = t.nu;
+  double best = root_bound(request, t);
+  double theta = kFirstTheta;
+  int stall = 0;
+  std::vector<std::int32_t> credits(t.nu.size(), 0);
+  std::vector<ProductNode> plan;
+  for (int it = 0; it < iterations && std::chrono::steady_clock::now() < deadline; ++it) {
+    const double L = root_bound(request, t);
+    if (L < best - 1e-12) {
+      best = L;
+      best_nu = t.nu;
+      stall = 0;
+    } else if (it > 0 && ++stall >= kStall) {
+      theta /= 2;
+      stall = 0;
+    }
+    best_dp_plan(request, t, plan, credits);
+    target = std::max(target, on_plan(plan));
+    if (L - target <= kClose * std::max(1.0, std::abs(target)) || theta < kMinTheta) break;
+    double norm = 0;
+    for (CellId c = 0; c < cells; ++c) {
+      for (int d = 0; d < nearest[c]; ++d) {
+        const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
+        const double g = 1.0 - credits[i];
+        if ((g > 0 && t.nu[i] > 0) || (g < 0 && t.nu[i] < t.delta[i])) norm += g * g;
+      }
+    }
+    if (norm == 0) break;  // no multiplier can move
+    const double step = theta * (L - target) / norm;
+    for (CellId c = 0; c < cells; ++c) {
+      for (int d = 0; d < nearest[c]; ++d) {
+        const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
+        t.nu[i] = std::clamp(t.nu[i] - step * (1.0 - credits[i]), 0.0, t.delta[i]);
+      }
+    }
+    rebuild(request, t);
+  }
+  if (t.nu != best_nu) {
+    t.nu = std::move(best_nu);
+    rebuild(request, t);
+  }
+  return best;
 }
 
 }  // namespace eisp::bnb_bound

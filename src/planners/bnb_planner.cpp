@@ -1,5 +1,6 @@
 // Branch and bound for the maximum-coverage plan (SPEC §3.4, issue 3): DFS over product paths,
-// exact coverage kept by per-(cell, distance) counters, pruning by a DP bound built per step.
+// exact coverage kept by per-(cell, distance) counters, pruning by a DP bound built per step
+// (made Lagrangian for the steps the plain search does not prove quickly).
 #include "eisp/planners/bnb_planner.h"
 
 #include <algorithm>
@@ -63,7 +64,20 @@ struct Search {
   // search (`abandoned`): under a time limit a floor pass finds no incumbent below its floor.
   Clock::time_point floor_deadline = Clock::time_point::max();
   bool abandoned = false;
-  double ordinary_left = 0;  // sum over the DP's cells of R(c) - current(c)
+  // Running sums over the ordinary (not high) cells with R > 0:
+  double ordinary_left = 0;  // R(c) - current(c): what is left of them
+  double unreached_nu = 0;   // nu_prefix(c, nearest(c)): the shares of their unreached levels
+
+  double nu_before(CellId c, int d) const { return t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + d]; }
+  // The two running sums from scratch (after the multipliers changed).
+  void recount(std::span<const double> rewards) {
+    ordinary_left = unreached_nu = 0;
+    for (CellId c = 0; c < static_cast<CellId>(t.nearest.size()); ++c) {
+      if (t.high_index[c] >= 0 || !(rewards[c] > 0)) continue;
+      ordinary_left += rewards[c] - t.current[c];
+      unreached_nu += nu_before(c, t.nearest[c]);
+    }
+  }
 
   double current(CellId c) const { return t.current[c]; }
   double apply(CellId z) {
@@ -74,7 +88,10 @@ struct Search {
       if (t.count[static_cast<std::size_t>(c) * (t.D + 1) + d]++ == 0 && d < t.nearest[c]) {
         const double delta = t.term_weight[k] - t.current[c];
         gain += delta;
-        if (t.high_index[c] < 0) ordinary_left -= delta;
+        if (t.high_index[c] < 0) {
+          ordinary_left -= delta;
+          unreached_nu -= nu_before(c, t.nearest[c]) - nu_before(c, d);
+        }
         t.current[c] = t.term_weight[k];
         t.nearest[c] = static_cast<std::int8_t>(d);
       }
@@ -91,69 +108,91 @@ struct Search {
         while (e <= t.D && t.count[base + e] == 0) ++e;
         t.nearest[c] = static_cast<std::int8_t>(e);
         const double now = e <= t.D ? t.weight[base + e] : 0.0;
-        if (t.high_index[c] < 0) ordinary_left += t.current[c] - now;
+        if (t.high_index[c] < 0) {
+          ordinary_left += t.current[c] - now;
+          unreached_nu += nu_before(c, e) - nu_before(c, d);
+        }
         t.current[c] = now;
       }
     }
   }
-  // Upper bound on what the high cells can still add from cell x with energy e.
-  double high_capacity(CellId x, int e) const {
-    double sum = 0;
+  // What the high cells can still add from cell x with energy e: `capacity`, each at its best
+  // weight still reachable less its current one, and `nu`, the Lagrange shares of their levels
+  // still reachable and not reached (a level out of reach is never credited: it needs no share).
+  struct High {
+    double capacity = 0;
+    double nu = 0;
+  };
+  High high(CellId x, int e) const {
+    High sum;
     for (std::size_t h = 0; h < t.high_cells.size(); ++h) {
       const CellId c = t.high_cells[h];
       const std::int32_t* need = &t.high_need[(x * t.high_cells.size() + h) * (t.D + 1)];
       int d = 0;
-      while (d <= t.D && need[d] > e) ++d;
-      if (d <= t.D) sum += std::max(0.0, t.weight[static_cast<std::size_t>(c) * (t.D + 1) + d] - current(c));
+      while (d < t.nearest[c] && need[d] > e) ++d;
+      if (d >= t.nearest[c]) continue;
+      sum.capacity += t.weight[static_cast<std::size_t>(c) * (t.D + 1) + d] - current(c);
+      sum.nu += nu_before(c, t.nearest[c]) - nu_before(c, d);
     }
     return sum;
   }
   // The increase of J if z joined the path, without changing the state.
-  // `ordinary` gets the part of it on the DP's cells.
-  double gain_of(CellId z, double& ordinary) const {
+  // `ordinary` gets the part of it on the DP's cells, `nu_taken` the drop of unreached_nu.
+  double gain_of(CellId z, double& ordinary, double& nu_taken) const {
     double gain = 0;
-    ordinary = 0;
+    ordinary = nu_taken = 0;
     for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
       const CellId c = t.term_cell[k];
-      const double g = std::max(0.0, t.term_weight[k] - t.current[c]);
+      const double g = t.term_weight[k] - t.current[c];
+      if (!(g > 0)) continue;
       gain += g;
-      if (t.high_index[c] < 0) ordinary += g;
+      if (t.high_index[c] < 0) {
+        ordinary += g;
+        nu_taken += nu_before(c, t.nearest[c]) - nu_before(c, t.term_dist[k]);
+      }
     }
     return gain;
   }
   // bound(w, slot, J + gain) as if z = cell(w) had joined the path: of the state, only the high
-  // cells' current weights and the ordinary cells' sum matter, so only they are changed (and
-  // restored); `ordinary_gain` is the move's gain on the ordinary cells.
-  double bound_after(ProductNode w, int slot, double J, double ordinary_gain) {
+  // cells' current weights and nearest distances and the running sums matter, so only they are
+  // changed (and restored); `ordinary_gain` and `nu_taken` are the move's changes of the sums.
+  double bound_after(ProductNode w, int slot, double J, double ordinary_gain, double nu_taken) {
     constexpr int kMax = 64;
     const CellId z = dag.cell(w);
-    const double left = ordinary_left - ordinary_gain;
-    if (!t.near_high[z]) return bound(w, slot, J, left);
+    const double left = ordinary_left - ordinary_gain, nu = unreached_nu - nu_taken;
+    if (!t.near_high[z]) return bound(w, slot, J, left, nu);
     CellId cell[kMax];
     double old[kMax];
+    std::int8_t old_nearest[kMax];
     int changed = 0;
     for (int k = t.term_first[z]; k < t.term_first[z + 1] && changed < kMax; ++k) {
       const CellId c = t.term_cell[k];
       if (t.high_index[c] < 0 || t.term_weight[k] <= t.current[c]) continue;
       cell[changed] = c;
+      old_nearest[changed] = t.nearest[c];
       old[changed++] = t.current[c];
       t.current[c] = t.term_weight[k];
+      t.nearest[c] = t.term_dist[k];
     }
-    const double b = bound(w, slot, J, left);
+    const double b = bound(w, slot, J, left, nu);
     while (changed > 0) {
       --changed;
       t.current[cell[changed]] = old[changed];
+      t.nearest[cell[changed]] = old_nearest[changed];
     }
     return b;
   }
-  // J + the DP's bound on the ordinary cells, capped by what is left on them (the DP may collect
-  // a cell again after a loop; the cap matters once most of a small grid is seen), + the high
-  // cells' capacity. `left` carries a little slack for the rounding of its running sum.
-  double bound(ProductNode v, int slot, double J, double left) const {
-    return J + std::min(t.to_go[static_cast<std::size_t>(v) * kSlots + slot], left + 1e-9) +
-           high_capacity(dag.cell(v), dag.energy(v));
+  // J + the Lagrangian bound on what is still to come: the DP's credits (less nu) + the shares nu
+  // of the levels not reached yet (of the high cells: only those still within reach), capped by
+  // what is left (of the high cells: their capacity within reach). The running sums carry a
+  // little slack for their rounding.
+  double bound(ProductNode v, int slot, double J, double left, double nu) const {
+    return bound(t.to_go[static_cast<std::size_t>(v) * kSlots + slot], J, left, nu, high(dag.cell(v), dag.energy(v)));
   }
-  double bound(ProductNode v, int slot, double J) const { return bound(v, slot, J, ordinary_left); }
+  static double bound(double to_go, double J, double left, double nu, High h) {
+    return J + std::min(to_go + nu + h.nu, left + h.capacity) + 1e-9;
+  }
+  double bound(ProductNode v, int slot, double J) const { return bound(v, slot, J, ordinary_left, unreached_nu); }
   // Zobrist hash of the set of cells on the path (kept by visit / leave).
   std::uint64_t set_hash = 0;
   void flip_cell(CellId x) {
@@ -217,18 +256,16 @@ struct Search {
     Child child[4];
     int n = 0;
     const CellId y = x;
-    // A cheap bound first: the move's ordinary gain is at most its DP gain against the last two
-    // cells of the path, and the high cells' capacity here covers what the move and its
-    // completions can take of them (need() is monotone along moves). Most children stop here.
-    const double high_here = high_capacity(x, dag.energy(v));
+    // A cheap bound first: the move's credits instead of its exact gain, and the parent's shares,
+    // what is left and the high cells' reach (which only shrinks along moves: need() is monotone)
+    // cover what the move and its completions can add. Most children stop here.
+    const High high_here = high(x, dag.energy(v));
     for (ProductNode w : dag.successors(v)) {
       const CellId z = dag.cell(w);
       const int m = move_direction(y, z, t.cols);
-      const double optimistic = J +
-                                std::min(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
-                                             t.to_go[static_cast<std::size_t>(w) * kSlots + m],
-                                         ordinary_left) +
-                                high_here + 1e-9;
+      const double optimistic = bound(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
+                                          t.to_go[static_cast<std::size_t>(w) * kSlots + m],
+                                      J, ordinary_left, unreached_nu, high_here);
       if (!improves(optimistic)) {
         if (stopped) open_bound = std::max(open_bound, optimistic);
         continue;
@@ -237,9 +274,9 @@ struct Search {
       if (dag.energy(w) - to_goal[z] >= kSeenMinSpare && dag.energy(w) <= BnbSeenTable::kMaxEnergy)
         t.seen.prefetch(set_hash ^ (t.visits[z] == 0 ? t.cell_key[2 * static_cast<std::size_t>(z)] : 0) ^
                         t.cell_key[2 * static_cast<std::size_t>(z) + 1]);
-      double ordinary = 0;
-      const double gain = gain_of(z, ordinary);
-      Child c{w, s, gain, bound_after(w, s, J + gain, ordinary)};
+      double ordinary = 0, nu_taken = 0;
+      const double gain = gain_of(z, ordinary, nu_taken);
+      Child c{w, s, gain, bound_after(w, s, J + gain, ordinary, nu_taken)};
       int i = n++;
       for (; i > 0 && child[i - 1].bound < c.bound; --i) child[i] = child[i - 1];
       child[i] = c;
@@ -278,9 +315,9 @@ struct Search {
       for (ProductNode w : dag.successors(v)) {
         const CellId z = dag.cell(w);
         const int s = next_slot(slot, move_direction(dag.cell(v), z, t.cols));
-        double ordinary = 0;
-        const double gain = gain_of(z, ordinary);
-        const double b = bound_after(w, s, J + gain, ordinary);
+        double ordinary = 0, nu_taken = 0;
+        const double gain = gain_of(z, ordinary, nu_taken);
+        const double b = bound_after(w, s, J + gain, ordinary, nu_taken);
         if (b > pick.bound) pick = {w, s, gain, b};
       }
       apply(dag.cell(pick.node));
@@ -297,6 +334,72 @@ struct Search {
     }
   }
 
+  // Beam search from the root (applied, J0 its coverage): level by level, the `width` partial
+  // plans of highest bound are extended by one move; a move into a goal node is a complete plan
+  // and offered. A heuristic for strong incumbents (the DFS proves); its candidates count as
+  // search nodes. Partial plans are kept as parent links and replayed onto the exact coverage.
+  void beam(ProductNode source, double J0, std::size_t width) {
+    struct Entry {
+      ProductNode node;
+      int slot;
+      std::int32_t parent;
+      double J;
+    };
+    struct Candidate {
+      double bound;
+      Entry entry;
+    };
+    std::vector<Entry> pool{{source, kNoSlot, -1, J0}};
+    std::vector<std::int32_t> level{0};
+    std::vector<Candidate> candidates;
+    std::vector<ProductNode> trail;
+    while (!level.empty() && !stopped) {
+      candidates.clear();
+      for (const std::int32_t index : level) {
+        trail.clear();
+        for (std::int32_t i = index; pool[i].parent >= 0; i = pool[i].parent) trail.push_back(pool[i].node);
+        for (auto it = trail.rbegin(); it != trail.rend(); ++it) apply(dag.cell(*it));
+        const Entry from = pool[index];
+        for (ProductNode w : dag.successors(from.node)) {
+          if (++nodes > node_limit)
+            stop(PlanStatus::node_limit);
+          else if ((nodes & 1023) == 0 && Clock::now() > deadline)
+            stop(PlanStatus::time_limit);
+          if (stopped) break;
+          const CellId z = dag.cell(w);
+          const int m = move_direction(dag.cell(from.node), z, t.cols);
+          double ordinary = 0, nu_taken = 0;
+          const double gain = gain_of(z, ordinary, nu_taken);
+          const Entry child{w, m, index, from.J + gain};
+          if (dag.is_goal(w)) {
+            if (child.J > best) {
+              best = child.J;
+              best_path.assign(1, w);
+              for (auto it = trail.begin(); it != trail.end(); ++it) best_path.push_back(*it);
+              best_path.push_back(source);
+              std::reverse(best_path.begin(), best_path.end());
+            }
+            continue;
+          }
+          const double b = bound_after(w, m, child.J, ordinary, nu_taken);
+          if (improves(b)) candidates.push_back({b, child});
+        }
+        for (auto it = trail.begin(); it != trail.end(); ++it) undo(dag.cell(*it));
+        if (stopped) break;
+      }
+      if (candidates.size() > width) {
+        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(width), candidates.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
+        candidates.resize(width);
+      }
+      level.clear();
+      for (const Candidate& c : candidates) {
+        level.push_back(static_cast<std::int32_t>(pool.size()));
+        pool.push_back(c.entry);
+      }
+    }
+  }
+
   // The coverage of a complete plan, or -inf if it is not a plan from `source` to a goal node.
   double evaluate(std::span<const ProductNode> plan, ProductNode source) {
     if (plan.empty() || plan.front() != source || !dag.is_goal(plan.back())) return kNegInf;
@@ -308,6 +411,46 @@ struct Search {
     for (ProductNode v : plan) J += apply(dag.cell(v));
     for (ProductNode v : plan) undo(dag.cell(v));
     return J;
+  }
+  // Aspiration passes from the root (applied, J0 its coverage; `upper` a proven bound): while the
+  // gap between the incumbent and `upper` is large, search only for plans above a floor halfway
+  // between them. A pass that finds one ends as a plain search (its floor is then below the
+  // incumbent): the optimum. A pass that completes without one proves that no plan exceeds the
+  // floor, which becomes `upper`.
+  void passes(ProductNode source, double J0, double& upper) {
+    int pass = 0;
+    while (!stopped) {
+      const double tolerance = 1e-9 * std::max(1.0, std::abs(best));
+      const double gap = upper - best;
+      if (gap <= tolerance) break;
+      const double share = pass++ == 0 ? kAspiration : kAspirationLater;
+      floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
+      visit(source, kNoSlot, J0);
+      t.seen.next_generation();  // its entries were finished under the floor
+      if (abandoned) {           // proves nothing: start again without a floor
+        abandoned = stopped = false;
+        open_bound = kNegInf;
+        floor = kNegInf;
+        visit(source, kNoSlot, J0);
+        break;
+      }
+      if (stopped || best > floor) break;
+      upper = floor;
+    }
+  }
+  // Undoes a stop (of a node budget below the request's): the next passes start afresh.
+  void resume() {
+    stopped = abandoned = false;
+    status = PlanStatus::optimal;
+    open_bound = floor = kNegInf;
+    t.seen.next_generation();
+  }
+
+  // A plan from the root while the root is applied: its J from a clean state.
+  void offer_from_root(std::span<const ProductNode> plan) {
+    undo(dag.cell(plan.front()));
+    offer(plan, plan.front());
+    apply(dag.cell(plan.front()));
   }
   void offer(std::span<const ProductNode> plan, ProductNode source) {
     const double J = evaluate(plan, source);
@@ -343,39 +486,34 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   search.offer(request.warm_start, request.source);
   search.offer(least_energy_path(dag, request.source), request.source);
 
-  for (CellId c = 0; c < request.grid->size(); ++c)
-    if (request.grid->free(c) && request.rewards[c] > 0 && tables_.high_index[c] < 0)
-      search.ordinary_left += request.rewards[c];
+  search.recount(request.rewards);
   search.path.push_back(request.source);
   const double J0 = search.apply(dag.cell(request.source));
   search.enter_cell(dag.cell(request.source));
   // The root counts as an explored node (its bound is computed even when the dive proves it).
   if (++search.nodes > search.node_limit) search.stop(PlanStatus::node_limit);
   search.dive(request.source, kNoSlot, J0);
-  // Aspiration passes: while the gap between the incumbent and the proven upper bound is large,
-  // search only for plans above a floor halfway between them. A pass that finds one ends as a
-  // plain search (its floor is then below the incumbent): the optimum. A pass that completes
-  // without one proves that no plan exceeds the floor, which becomes the upper bound.
   double upper = search.bound(request.source, kNoSlot, J0);
   search.open_bound = search.stopped ? upper : kNegInf;
-  int passes = 0;
-  while (!search.stopped) {
-    const double tolerance = 1e-9 * std::max(1.0, std::abs(search.best));
-    const double gap = upper - search.best;
-    if (gap <= tolerance) break;
-    const double share = passes++ == 0 ? kAspiration : kAspirationLater;
-    search.floor = gap > kAspirationMinGap * std::max(1.0, std::abs(search.best)) ? search.best + share * gap : kNegInf;
-    search.visit(request.source, kNoSlot, J0);
-    tables_.seen.next_generation();  // its entries were finished under the floor
-    if (search.abandoned) {          // proves nothing: start again without a floor
-      search.abandoned = search.stopped = false;
-      search.open_bound = kNegInf;
-      search.floor = kNegInf;
-      search.visit(request.source, kNoSlot, J0);
-      break;
-    }
-    if (search.stopped || search.best > search.floor) break;
-    upper = search.floor;
+  // Most steps are proven by the search alone within a few thousand nodes. A step that is not
+  // gets the Lagrangian bound (tighten: tens of DP solves) and a beam search for its incumbent,
+  // then the search again.
+  search.node_limit = std::min(request.node_limit, settings_.warmup_nodes);
+  search.passes(request.source, J0, upper);
+  if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
+    search.resume();
+    search.node_limit = request.node_limit;
+    bnb_bound::tighten(request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline,
+                       [&](std::span<const ProductNode> plan) {
+                         search.offer_from_root(plan);
+                         return search.best - J0;
+                       });
+    search.recount(request.rewards);
+    upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
+    search.dive(request.source, kNoSlot, J0);
+    search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
+    if (search.stopped) search.open_bound = upper;
+    search.passes(request.source, J0, upper);
   }
   search.undo(dag.cell(request.source));
 
