@@ -30,8 +30,6 @@ constexpr int kSeenMinSpare = 4;
 constexpr double kAspiration = 0.5;
 constexpr double kAspirationLater = 0.25;  // after a failed pass: the optimum is nearer the incumbent
 constexpr double kAspirationMinGap = 2e-3;
-// Share of the time limit after which a floor pass that has not reached its floor is abandoned.
-constexpr double kFloorTimeShare = 0.5;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 void prepare_seen(const Grid& grid, BnbPlanner::Tables& t) {
@@ -60,10 +58,6 @@ struct Search {
   std::int64_t nodes = 0;
   PlanStatus status = PlanStatus::optimal;
   bool stopped = false;
-  // A pass whose floor is still above the incumbent at this time is abandoned for a plain
-  // search (`abandoned`): under a time limit a floor pass finds no incumbent below its floor.
-  Clock::time_point floor_deadline = Clock::time_point::max();
-  bool abandoned = false;
   // Running sums over the ordinary (not high) cells with R > 0:
   double ordinary_left = 0;  // R(c) - current(c): what is left of them
   double unreached_nu = 0;   // nu_prefix(c, nearest(c)): the shares of their unreached levels
@@ -229,10 +223,7 @@ struct Search {
       stop(PlanStatus::node_limit);
     else if ((nodes & 1023) == 0) {
       const auto now = Clock::now();
-      if (now > deadline)
-        stop(PlanStatus::time_limit);
-      else if (now > floor_deadline && floor > best)
-        abandoned = stopped = true;
+      if (now > deadline) stop(PlanStatus::time_limit);
     }
     if (stopped) {
       open_bound = std::max(open_bound, bound(v, slot, J));
@@ -427,20 +418,13 @@ struct Search {
       floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
       visit(source, kNoSlot, J0);
       t.seen.next_generation();  // its entries were finished under the floor
-      if (abandoned) {           // proves nothing: start again without a floor
-        abandoned = stopped = false;
-        open_bound = kNegInf;
-        floor = kNegInf;
-        visit(source, kNoSlot, J0);
-        break;
-      }
       if (stopped || best > floor) break;
       upper = floor;
     }
   }
   // Undoes a stop (of a node budget below the request's): the next passes start afresh.
   void resume() {
-    stopped = abandoned = false;
+    stopped = false;
     status = PlanStatus::optimal;
     open_bound = floor = kNegInf;
     t.seen.next_generation();
@@ -477,8 +461,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       request.node_limit,
       {},
       {}};
-  search.floor_deadline = start + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(kFloorTimeShare * request.time_limit_s));
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
   search.best_path.reserve(search.path.capacity());
   // First incumbents: the warm start (e.g. the rest of the last plan) and a least-energy path,
