@@ -40,7 +40,7 @@ struct Variant {
   const char* name;
   BnbPlanner::Settings settings;
 };
-const Variant kVariants[] = {{"default", {}}, {"lagrangian", {.warmup_nodes = 0}}};
+const Variant kVariants[] = {{"default", {}}, {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}}};
 
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
@@ -257,7 +257,7 @@ TEST(BnbBound, CreditsOfAStraightCorridorAddUpToItsCoverage) {
   BnbPlanner::Tables t;
   bnb_bound::build(request, t);
   EXPECT_NEAR(bnb_bound::root_bound(request, t), 1.0 + 1.0 + 1.0 + 0.75 + 0.5, 1e-12);
-  const PlanResult r = BnbPlanner({.warmup_nodes = 0}).solve(request);
+  const PlanResult r = BnbPlanner({.warmup_nodes = 0, .warmup_per_edge = 0}).solve(request);
   EXPECT_NEAR(r.objective, 6.0, 1e-12);
   EXPECT_NEAR(r.bound, 6.0, 1e-12);
 }

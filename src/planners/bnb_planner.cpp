@@ -480,7 +480,11 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   // Most steps are proven by the search alone within a few thousand nodes. A step that is not
   // gets the Lagrangian bound (tighten: tens of DP solves) and a beam search for its incumbent,
   // then the search again.
-  search.node_limit = std::min(request.node_limit, settings_.warmup_nodes);
+  const double edges_from_source =
+      static_cast<double>(dag.edge_count()) * (dag.node_count() - request.source) / dag.node_count();
+  search.node_limit = std::min(
+      request.node_limit,
+      std::max(settings_.warmup_nodes, static_cast<std::int64_t>(settings_.warmup_per_edge * edges_from_source)));
   search.passes(request.source, J0, upper);
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
     search.resume();

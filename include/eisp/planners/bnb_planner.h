@@ -13,12 +13,14 @@ namespace eisp {
 
 class BnbPlanner final : public Planner {
  public:
-  // How a step's search is staged. The defaults are measured (docs/benchmarks.md); tests use
-  // warmup_nodes = 0 to run the Lagrangian stage on small instances.
+  // How a step's search is staged. The defaults are measured (docs/benchmarks.md); tests set
+  // both warmup values to 0 to run the Lagrangian stage on small instances.
   struct Settings {
-    // Search nodes of the first, plain search; a step it does not prove gets the Lagrangian
-    // bound and the beam search, then the search again.
-    std::int64_t warmup_nodes = 20000;
+    // Search nodes of the first, plain search: max(warmup_nodes, warmup_per_edge x the edges
+    // of the DAG from the source), about what the Lagrangian stage costs. A step it does not
+    // prove gets the Lagrangian bound and the beam search, then the search again.
+    std::int64_t warmup_nodes = 1000;
+    double warmup_per_edge = 2.0;
     int tighten_iterations = 100;  // DP solves of the subgradient descent, at most
     int beam_width = 64;           // partial plans kept per depth by the beam search
   };
