@@ -9,6 +9,7 @@ add_executable(eisp_cli
   commands/evaluate_command.cpp
   commands/merge_command.cpp
   commands/evaluation_output.cpp
+  commands/output_paths.cpp
   commands/render_command.cpp
   commands/replay_command.cpp
 )

@@ -172,16 +172,37 @@ TEST(ExitCodes, HelpExitsZero) {
   EXPECT_NE(test::run_eisp("run --help").out.find("--trace"), std::string::npos);
 }
 
-// A failure that is not the input's fault (here: the trace cannot be written) is exit 1, one
-// message, and no partial file. The trace is written at the end, after the whole mission.
-TEST(ExitCodes, UnwritableTraceIsAnInternalErrorAndWritesNothing) {
+// An output path that cannot be written is refused before the work (exit 2, one line naming
+// the flag), for every command that writes files; nothing is written.
+TEST(ExitCodes, UnwritableOutputPathsAreRefusedBeforeTheWork) {
   const fs::path dir = scratch_dir("unwritable");
-  const fs::path trace = dir / "no_such_dir" / "trace.json";
-  const auto r = test::run_eisp("run " + quoted(kBad + "/base.json") + " --quiet --trace " + quoted(trace.string()));
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_EQ(r.err.rfind("eisp: internal error: ", 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(files_in(dir).empty());
+  const std::string missing = (dir / "no_such_dir" / "out.json").string();
+  const std::string file = (dir / "a_file").string();
+  std::ofstream(file) << "x\n";
+  const std::string scenario = quoted(kBad + "/base.json");
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"run " + scenario + " --trace " + quoted(missing),
+       "--trace: " + missing + ": the directory " + (dir / "no_such_dir").string() + " does not exist"},
+      {"run " + scenario + " --trace " + quoted(dir.string()), "--trace: " + dir.string() + ": is a directory, not a file"},
+      {"bench --quick --json " + quoted(missing), "--json: " + missing + ": the directory " +
+                                                      (dir / "no_such_dir").string() + " does not exist"},
+      {"bench --quick --plot " + quoted((dir / "plot.pdf").string()),
+       "--plot: '" + (dir / "plot.pdf").string() + "': picture files must end in .png or .svg"},
+      {"evaluate --cases paper --scenarios 1 --out " + quoted(file + "/sub"),
+       "--out: " + file + "/sub: " + file + " is not a directory"},
+      {"generate --rows 4 --cols 4 --energy 10 --targets 1 --out " + quoted(missing),
+       "--out: " + missing + ": the directory " + (dir / "no_such_dir").string() + " does not exist"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = test::run_eisp(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "eisp: error: " + c.message + "\n");
+    EXPECT_EQ(r.out, "");  // refused before any work or output
+  }
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"a_file"});
   fs::remove_all(dir);
 }
 

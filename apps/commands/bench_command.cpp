@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands/commands.h"
+#include "commands/output_paths.h"
 #include "eisp/atomic_file.h"
 #include "eisp/input_error.h"
 #include "eisp/planners/bnb_runtime_instances.h"
@@ -243,13 +244,9 @@ void write_plot(const std::vector<Row>& rows, const BenchArgs& args) {
 }
 
 void bench(const BenchArgs& args) {
-  if (!args.plot_path.empty()) {
-    const std::string& p = args.plot_path;
-    const auto ends = [&](const std::string& ext) {
-      return p.size() >= ext.size() && p.compare(p.size() - ext.size(), ext.size(), ext) == 0;
-    };
-    if (!ends(".png") && !ends(".svg")) throw InputError("--plot", "must end in .png or .svg");
-  }
+  if (!args.json_path.empty()) check_output_file(args.json_path, "--json");
+  if (!args.csv_path.empty()) check_output_file(args.csv_path, "--csv");
+  if (!args.plot_path.empty()) check_picture_path(args.plot_path, "--plot");
   const std::string cpu = cpu_name();
   std::printf(
       "# eisp bench: first planning step, bnb vs CBC\n\nCPU: %s (one core per solve; times are process "

@@ -10,7 +10,9 @@
 
 #include "commands/commands.h"
 #include "commands/evaluation_output.h"
+#include "commands/output_paths.h"
 #include "commands/planner_flags.h"
+#include "eisp/atomic_file.h"
 #include "eisp/evaluation.h"
 #include "eisp/input_error.h"
 
@@ -65,6 +67,8 @@ void run(const EvaluateArgs& args) {
   config.jobs = args.jobs > 0 ? args.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   config.shard = parse_shard(args.shard);
   if (args.save_scenarios && args.out.empty()) throw InputError("--save-scenarios", "needs --out DIR");
+  if (!args.out.empty()) check_output_dir(args.out, "--out");
+  if (!args.plot.empty()) check_picture_path(args.plot, "--plot");
   if (args.save_scenarios) config.scenario_dir = args.out + "/scenarios";
   config.adjust = [&args](Scenario& s) { args.flags.apply(s); };
   config.progress = progress_bar();

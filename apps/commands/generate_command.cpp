@@ -34,6 +34,7 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "scenario seed (evaluation rows list theirs)")->capture_default_str();
   cmd->add_option("--out,-o", args->out, "write the scenario to this file (default: stdout)");
   cmd->callback([args] {
+    if (!args->out.empty()) check_output_file(args->out, "--out");
     const std::string text = scenario_to_json(generate_scenario(args->c, args->seed)).dump(2) + "\n";
     if (args->out.empty())
       std::cout << text;

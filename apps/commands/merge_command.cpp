@@ -5,6 +5,8 @@
 
 #include "commands/commands.h"
 #include "commands/evaluation_output.h"
+#include "commands/output_paths.h"
+#include "eisp/atomic_file.h"
 #include "eisp/evaluation.h"
 
 namespace eisp::cli {
@@ -26,6 +28,8 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "write the merged results.json, results.csv and table.md here");
   cmd->add_option("--plot", args->plot, "draw the regret per case to this file (.png or .svg)");
   cmd->callback([args] {
+    if (!args->out.empty()) check_output_dir(args->out, "--out");
+    if (!args->plot.empty()) check_picture_path(args->plot, "--plot");
     const Evaluation ev = merge_evaluations(args->dirs);
     const std::size_t expected = ev.cases.size() * static_cast<std::size_t>(ev.scenarios);
     if (ev.rows.size() != expected)

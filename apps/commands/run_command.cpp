@@ -26,7 +26,8 @@ std::string cell_text(const Grid& g, CellId x) {
 }
 
 void print_step(const Scenario& s, const StepRecord& step) {
-  const std::string serviced = step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
+  const std::string serviced =
+      step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
   if (step.plan) {
     std::printf("%4d  %-8s %7d %8d  %-13s %10.4f %10.4f %9.3f  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
                 step.motion_energy_left, step.service_energy_left, serviced.c_str(), step.plan->objective,
@@ -41,6 +42,7 @@ void print_step(const Scenario& s, const StepRecord& step) {
 void run(RunArgs& args) {
   Scenario scenario = read_scenario(args.scenario);
   args.flags.apply(scenario);
+  if (!args.trace.empty()) check_output_file(args.trace, "--trace");
   auto planner = make_planner(scenario.planner.backend);
   MissionOptions options;
   if (!args.quiet) {
@@ -59,11 +61,11 @@ void run(RunArgs& args) {
   const MissionTrace trace = run_mission(scenario, *planner, options);
   if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_json(scenario, trace).dump(1) + "\n");
   const MissionSummary& r = trace.result;
-  std::printf("result: %s after %d moves; %d target%s serviced, service reward %g; energy used: motion %d, service %d; "
-              "planning %.1f ms in all\n",
-              r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
-              r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used,
-              r.planning_ms);
+  std::printf(
+      "result: %s after %d moves; %d target%s serviced, service reward %g; energy used: motion %d, service %d; "
+      "planning %.1f ms in all\n",
+      r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
+      r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.planning_ms);
   if (!args.trace.empty()) std::printf("trace written to %s\n", args.trace.c_str());
 }
 
