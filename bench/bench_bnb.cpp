@@ -1,11 +1,14 @@
 // Google Benchmark of the bnb inner loop: one first-step solve (tables, DP and search) of the
-// runtime-table instances (paper Table II and the larger grids of issue 3).
+// runtime-table instances (paper Table II and the larger grids of issue 3), and the Lagrangian
+// stage (tables and subgradient descent) alone.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
+#include "eisp/planners/bnb_bound.h"
 #include "eisp/planners/bnb_planner.h"
 #include "eisp/planners/bnb_runtime_instances.h"
 
@@ -42,7 +45,28 @@ BENCHMARK(BM_BnbFirstStep)
     ->Args({32, 6})
     ->Args({10, 10})
     ->Args({20, 10})
+    ->Args({20, 20})
+    ->Args({20, 30})
     ->Unit(benchmark::kMillisecond);
+
+// The Lagrangian stage alone: the bound tables and the subgradient descent (100 DP solves at
+// most) of a first step, and the root bound it reaches. Args as above.
+void BM_BnbLagrangianBound(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int spare = static_cast<int>(state.range(1));
+  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  const eisp::PlanRequest request = step->request(600);
+  eisp::BnbPlanner::Tables tables;
+  double bound = 0;
+  for (auto _ : state) {
+    eisp::bnb_bound::build(request, tables);
+    bound = eisp::bnb_bound::tighten(request, tables, 0.0, 100, std::chrono::steady_clock::time_point::max(),
+                                     [](std::span<const eisp::ProductNode>) { return 0.0; });
+    benchmark::DoNotOptimize(bound);
+  }
+  state.counters["root_bound_gain"] = bound;
+}
+BENCHMARK(BM_BnbLagrangianBound)->Args({10, 20})->Args({20, 30})->Args({32, 30})->Unit(benchmark::kMillisecond);
 
 // `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S]`: fixed repeats of one solve, printing nodes,
 // objective, bound and status (for callgrind, which needs a fixed amount of work).
