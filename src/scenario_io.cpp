@@ -308,8 +308,11 @@ double world_bytes(GridSize size, int energy, int D) {
   const double planner = slots * 5 * 8.0;
   const double seen = std::min(2.0 * D * D + 2.0 * D + 1, cells);
   const double terms = cells * seen * (16.0 + 5.0);
-  const double per_cell = cells * (64.0 + 16.0 * (D + 1.0));
-  return dag + planner + terms + per_cell;
+  // bnb: 20 moves per cell (direction in, direction before), each with its gain, offsets and
+  // credited levels (at most one per cell seen, about 2D + 1 in practice); per-level arrays.
+  const double moves = cells * 20 * (8.0 + 4.0 + 4.0 * std::min(2.0 * D + 1, seen));
+  const double per_cell = cells * (64.0 + 16.0 * (D + 1.0) + 40.0 * (D + 2.0));
+  return dag + planner + terms + moves + per_cell;
 }
 
 double memory_limit_bytes() {

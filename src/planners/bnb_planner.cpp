@@ -181,6 +181,7 @@ struct Search {
   // what is left (of the high cells: their capacity within reach). The running sums carry a
   // little slack for their rounding.
   double bound(ProductNode v, int slot, double J, double left, double nu) const {
+    if (dag.is_goal(v)) return J + 1e-9;  // a plan: nothing more to come
     return bound(t.to_go[static_cast<std::size_t>(v) * kSlots + slot], J, left, nu, high(dag.cell(v), dag.energy(v)));
   }
   static double bound(double to_go, double J, double left, double nu, High h) {
