@@ -7,6 +7,7 @@
 #include <random>
 
 #include "eisp/coverage.h"
+#include "eisp/energy_split.h"
 #include "eisp/mission.h"
 #include "eisp/planners/bnb_bound.h"
 #include "eisp/planners/bnb_planner.h"
@@ -353,6 +354,34 @@ TEST(Bnb, ProvesTheTwentyByTwentyFirstStepWithSpareEnergy30) {
   test::expect_valid_plan(req, r);
   EXPECT_EQ(r.status, PlanStatus::optimal);
   EXPECT_NEAR(r.objective, 13.001675, 1e-6);
+}
+
+TEST(Bnb, ProvesEveryStepOfALargeMissionWhereOnlyAFewCellsAreWorthAnything) {
+  // A generated 32x32 mission with E_kappa = 0: unobserved cells are worth 0 and only the few
+  // observed cells near the robot count. Every node's bound used to be the same (what is left
+  // of them), so nothing was pruned: steps of this mission ran into the 10 s limit after
+  // ~500M nodes. Bounded by their reachable capacity (and ties broken by the gain), every step
+  // is proven within 44k nodes; the limit here is 2M.
+  const Scenario scenario = generate_scenario({32, 32, 96, 4}, 2);
+  Mission mission(scenario);
+  BnbPlanner bnb;
+  int steps = 0;
+  for (;;) {
+    mission.arrive();
+    if (mission.at_goal()) break;
+    SCOPED_TRACE("step " + std::to_string(steps));
+    const auto rewards = mission.rewards();
+    PlanRequest req = mission.request(rewards);
+    req.node_limit = 2'000'000;
+    req.time_limit_s = 600;
+    const PlanResult r = bnb.solve(req);
+    test::expect_valid_plan(req, r);
+    ASSERT_EQ(r.status, PlanStatus::optimal);
+    mission.advance(r);
+    ++steps;
+  }
+  EXPECT_EQ(EnergySplit::compute(scenario).E_kappa, 0);
+  EXPECT_GT(steps, 60);
 }
 
 TEST(Bnb, IsTheDefaultBackend) {

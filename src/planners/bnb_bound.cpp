@@ -52,9 +52,10 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
 }
 
 // Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
-// one): the DP could collect them again after every loop, so their multipliers start at 1 (the
-// bound then counts their capacity, not their credits), and the search counts their shares only
-// while a cell within D of them is still reachable with the energy left (high_need).
+// one; all cells with R > 0 when there are at most kMaxHigh of them, e.g. when unobserved cells
+// are worth 0): the DP could collect them again after every loop, so their multipliers start at
+// 1 (the bound then counts their capacity, not their credits), and the search counts their
+// shares only while a cell within D of them is still reachable with the energy left (high_need).
 void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   constexpr std::size_t kMaxHigh = 48;
   const Grid& grid = *request.grid;
@@ -71,7 +72,8 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   }
   t.high_cells.clear();
   for (CellId c = 0; c < cells; ++c)
-    if (grid.free(c) && request.rewards[c] > 1.5 * mode) t.high_cells.push_back(c);
+    if (grid.free(c) && request.rewards[c] > 0 && (positive.size() <= kMaxHigh || request.rewards[c] > 1.5 * mode))
+      t.high_cells.push_back(c);
   if (t.high_cells.size() > kMaxHigh) {
     std::nth_element(t.high_cells.begin(), t.high_cells.begin() + kMaxHigh, t.high_cells.end(),
                      [&](CellId a, CellId b) { return request.rewards[a] > request.rewards[b]; });
