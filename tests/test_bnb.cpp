@@ -360,8 +360,8 @@ TEST(Bnb, ProvesEveryStepOfALargeMissionWhereOnlyAFewCellsAreWorthAnything) {
   // A generated 32x32 mission with E_kappa = 0: unobserved cells are worth 0 and only the few
   // observed cells near the robot count. Every node's bound used to be the same (what is left
   // of them), so nothing was pruned: steps of this mission ran into the 10 s limit after
-  // ~500M nodes. Bounded by their reachable capacity (and ties broken by the gain), every step
-  // is proven within 44k nodes; the limit here is 2M.
+  // ~500M nodes. Bounded by their reachable capacity, every step is proven within 44k nodes;
+  // the limit here is 2M.
   const Scenario scenario = generate_scenario({32, 32, 96, 4}, 2);
   Mission mission(scenario);
   BnbPlanner bnb;

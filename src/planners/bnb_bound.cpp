@@ -52,10 +52,10 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
 }
 
 // Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
-// one; all cells with R > 0 when there are at most kMaxHigh of them, e.g. when unobserved cells
-// are worth 0): the DP could collect them again after every loop, so their multipliers start at
-// 1 (the bound then counts their capacity, not their credits), and the search counts their
-// shares only while a cell within D of them is still reachable with the energy left (high_need).
+// one; all cells with R > 0 when there are at most kMaxHigh of them and they are a small part of
+// the grid, e.g. when unobserved cells are worth 0): the DP could collect them again after every loop, so their
+// multipliers start at 1 (the bound then counts their capacity, not their credits), and the search counts their shares
+// only while a cell within D of them is still reachable with the energy left (high_need).
 void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   constexpr std::size_t kMaxHigh = 48;
   const Grid& grid = *request.grid;
@@ -70,10 +70,14 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
     run = (i > 0 && positive[i] == positive[i - 1]) ? run + 1 : 1;
     if (run > best_run) best_run = run, mode = positive[i];
   }
+  // Few rewarding cells on a large grid (unobserved cells worth 0): all of them. On a small grid
+  // where most cells reward, the DP stays cheaper (measured: 4x slower Table II steps otherwise).
+  int free_cells = 0;
+  for (CellId c = 0; c < cells; ++c) free_cells += grid.free(c) ? 1 : 0;
+  const bool few = positive.size() <= kMaxHigh && 4 * positive.size() <= static_cast<std::size_t>(free_cells);
   t.high_cells.clear();
   for (CellId c = 0; c < cells; ++c)
-    if (grid.free(c) && request.rewards[c] > 0 && (positive.size() <= kMaxHigh || request.rewards[c] > 1.5 * mode))
-      t.high_cells.push_back(c);
+    if (grid.free(c) && request.rewards[c] > 0 && (few || request.rewards[c] > 1.5 * mode)) t.high_cells.push_back(c);
   if (t.high_cells.size() > kMaxHigh) {
     std::nth_element(t.high_cells.begin(), t.high_cells.begin() + kMaxHigh, t.high_cells.end(),
                      [&](CellId a, CellId b) { return request.rewards[a] > request.rewards[b]; });

@@ -270,10 +270,7 @@ struct Search {
       const double gain = gain_of(z, ordinary, nu_taken);
       Child c{w, s, gain, bound_after(w, s, J + gain, ordinary, nu_taken)};
       int i = n++;
-      // Ties (common when only a few cells are worth anything) go to the larger gain.
-      for (; i > 0 && (child[i - 1].bound < c.bound || (child[i - 1].bound == c.bound && child[i - 1].gain < c.gain));
-           --i)
-        child[i] = child[i - 1];
+      for (; i > 0 && child[i - 1].bound < c.bound; --i) child[i] = child[i - 1];
       child[i] = c;
     }
     for (int i = 0; i < n; ++i) {
