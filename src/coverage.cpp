@@ -10,7 +10,6 @@ Coverage::Coverage(const Grid& grid, std::span<const double> rewards, int D, dou
   std::vector<double> discount(D + 1);
   for (int d = 0; d <= D; ++d) discount[d] = std::pow(lambda, d);
   first_.reserve(grid.size() + 1);
-  first_.push_back(0);
   for (CellId v = 0; v < grid.size(); ++v) {
     if (grid.free(v)) {
       const Cell at = grid.cell(v);
@@ -19,7 +18,8 @@ Coverage::Coverage(const Grid& grid, std::span<const double> rewards, int D, dou
         for (int c = std::max(0, at.col - span); c <= std::min(grid.cols() - 1, at.col + span); ++c) {
           const CellId x = grid.id(r, c);
           if (grid.blocked(x) || !(rewards[x] > 0)) continue;
-          terms_.push_back({x, discount[std::abs(r - at.row) + std::abs(c - at.col)] * rewards[x]});
+          const int d = std::abs(r - at.row) + std::abs(c - at.col);
+          terms_.push_back({x, d, discount[d] * rewards[x]});
         }
       }
     }

@@ -9,9 +9,11 @@
 
 namespace eisp {
 
-// A cell c seen from a visited cell with weight w(c, v) = lambda^d R(c) > 0.
+// A cell c seen from a visited cell v at distance d = |c - v|_1, with weight
+// w(c, v) = lambda^d R(c) > 0.
 struct CoverageTerm {
   CellId cell;
+  int distance;
   double weight;
 };
 
@@ -19,6 +21,7 @@ class Coverage {
  public:
   // Only cells with R(c) > 0 can add to J, so only they get terms.
   Coverage(const Grid& grid, std::span<const double> rewards, int D, double lambda);
+  Coverage() = default;  // no cells
 
   // Terms of the free cells seen from v (v itself included), weight > 0.
   std::span<const CoverageTerm> seen_from(CellId v) const {
@@ -31,7 +34,7 @@ class Coverage {
   int cells() const { return static_cast<int>(first_.size()) - 1; }
 
  private:
-  std::vector<int> first_;
+  std::vector<int> first_{0};
   std::vector<CoverageTerm> terms_;
 };
 

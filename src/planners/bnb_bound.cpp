@@ -19,32 +19,12 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   const int D = request.D;
   t.D = D;
   t.cols = grid.cols();
-  t.term_first.assign(1, 0);
-  t.term_cell.clear();
-  t.term_dist.clear();
-  t.term_weight.clear();
+  t.coverage = Coverage(grid, request.rewards, D, request.lambda);
   t.weight.assign(static_cast<std::size_t>(grid.size()) * (D + 1), 0.0);
   for (CellId c = 0; c < grid.size(); ++c) {
     const double R = request.rewards[c];
     if (grid.blocked(c) || !(R > 0)) continue;
     for (int d = 0; d <= D; ++d) t.weight[static_cast<std::size_t>(c) * (D + 1) + d] = std::pow(request.lambda, d) * R;
-  }
-  for (CellId v = 0; v < grid.size(); ++v) {
-    if (grid.free(v)) {
-      const Cell at = grid.cell(v);
-      for (int r = std::max(0, at.row - D); r <= std::min(grid.rows() - 1, at.row + D); ++r) {
-        const int span = D - std::abs(r - at.row);
-        for (int col = std::max(0, at.col - span); col <= std::min(grid.cols() - 1, at.col + span); ++col) {
-          const CellId c = grid.id(r, col);
-          if (grid.blocked(c) || !(request.rewards[c] > 0)) continue;
-          t.term_cell.push_back(c);
-          const int d = std::abs(r - at.row) + std::abs(col - at.col);
-          t.term_dist.push_back(static_cast<std::int8_t>(d));
-          t.term_weight.push_back(t.weight[static_cast<std::size_t>(c) * (D + 1) + d]);
-        }
-      }
-    }
-    t.term_first.push_back(static_cast<std::int32_t>(t.term_cell.size()));
   }
   t.count.assign(t.weight.size(), 0);
   t.nearest.assign(static_cast<std::size_t>(grid.size()), static_cast<std::int8_t>(D + 1));
@@ -87,8 +67,8 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   for (std::size_t h = 0; h < t.high_cells.size(); ++h) t.high_index[t.high_cells[h]] = static_cast<int>(h);
   t.near_high.assign(static_cast<std::size_t>(cells), 0);
   for (CellId v = 0; v < cells; ++v)
-    for (int k = t.term_first[v]; k < t.term_first[v + 1]; ++k)
-      if (t.high_index[t.term_cell[k]] >= 0) t.near_high[v] = 1;
+    for (const CoverageTerm& term : t.coverage.seen_from(v))
+      if (t.high_index[term.cell] >= 0) t.near_high[v] = 1;
   // need[h][x][d] = min over y within d of c_h of |x - y|_1 + energy_to_goal(y): a lower bound
   // on the energy a plan from x needs to see c_h from distance d (moves cost >= 1).
   const auto& to_goal = dag.energy_to_goal();
@@ -122,10 +102,10 @@ void for_each_credit(const Grid& grid, const BnbPlanner::Tables& t, CellId z, in
   const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
   const bool has_p = s != kNoSlot;
   const int pr = has_p ? yr - kRowStep[s] : 0, pcol = has_p ? ycol - kColStep[s] : 0;
-  for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
-    const CellId c = t.term_cell[k];
+  for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+    const CellId c = term.cell;
     const Cell cc = grid.cell(c);
-    const int d = t.term_dist[k];
+    const int d = term.distance;
     if (std::abs(cc.row - yr) + std::abs(cc.col - ycol) != d + 1) continue;
     if (has_p && std::abs(cc.row - pr) + std::abs(cc.col - pcol) != d + 2) continue;
     f(c, d);
@@ -222,7 +202,7 @@ void build_prefix(BnbPlanner::Tables& t) {
 std::vector<std::int8_t> root_nearest(const PlanRequest& request, const BnbPlanner::Tables& t) {
   std::vector<std::int8_t> nearest(t.nearest.size(), static_cast<std::int8_t>(t.D + 1));
   const CellId r = request.dag->cell(request.source);
-  for (int k = t.term_first[r]; k < t.term_first[r + 1]; ++k) nearest[t.term_cell[k]] = t.term_dist[k];
+  for (const CoverageTerm& term : t.coverage.seen_from(r)) nearest[term.cell] = static_cast<std::int8_t>(term.distance);
   return nearest;
 }
 

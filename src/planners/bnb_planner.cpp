@@ -76,26 +76,26 @@ struct Search {
   double current(CellId c) const { return t.current[c]; }
   double apply(CellId z) {
     double gain = 0;
-    for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
-      const CellId c = t.term_cell[k];
-      const int d = t.term_dist[k];
+    for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+      const CellId c = term.cell;
+      const int d = term.distance;
       if (t.count[static_cast<std::size_t>(c) * (t.D + 1) + d]++ == 0 && d < t.nearest[c]) {
-        const double delta = t.term_weight[k] - t.current[c];
+        const double delta = term.weight - t.current[c];
         gain += delta;
         if (t.high_index[c] < 0) {
           ordinary_left -= delta;
           unreached_nu -= nu_before(c, t.nearest[c]) - nu_before(c, d);
         }
-        t.current[c] = t.term_weight[k];
+        t.current[c] = term.weight;
         t.nearest[c] = static_cast<std::int8_t>(d);
       }
     }
     return gain;
   }
   void undo(CellId z) {
-    for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
-      const CellId c = t.term_cell[k];
-      const int d = t.term_dist[k];
+    for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+      const CellId c = term.cell;
+      const int d = term.distance;
       const std::size_t base = static_cast<std::size_t>(c) * (t.D + 1);
       if (--t.count[base + d] == 0 && d == t.nearest[c]) {
         int e = d + 1;
@@ -135,14 +135,14 @@ struct Search {
   double gain_of(CellId z, double& ordinary, double& nu_taken) const {
     double gain = 0;
     ordinary = nu_taken = 0;
-    for (int k = t.term_first[z]; k < t.term_first[z + 1]; ++k) {
-      const CellId c = t.term_cell[k];
-      const double g = t.term_weight[k] - t.current[c];
+    for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+      const CellId c = term.cell;
+      const double g = term.weight - t.current[c];
       if (!(g > 0)) continue;
       gain += g;
       if (t.high_index[c] < 0) {
         ordinary += g;
-        nu_taken += nu_before(c, t.nearest[c]) - nu_before(c, t.term_dist[k]);
+        nu_taken += nu_before(c, t.nearest[c]) - nu_before(c, term.distance);
       }
     }
     return gain;
@@ -159,14 +159,15 @@ struct Search {
     double old[kMax];
     std::int8_t old_nearest[kMax];
     int changed = 0;
-    for (int k = t.term_first[z]; k < t.term_first[z + 1] && changed < kMax; ++k) {
-      const CellId c = t.term_cell[k];
-      if (t.high_index[c] < 0 || t.term_weight[k] <= t.current[c]) continue;
+    for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+      if (changed == kMax) break;
+      const CellId c = term.cell;
+      if (t.high_index[c] < 0 || term.weight <= t.current[c]) continue;
       cell[changed] = c;
       old_nearest[changed] = t.nearest[c];
       old[changed++] = t.current[c];
-      t.current[c] = t.term_weight[k];
-      t.nearest[c] = t.term_dist[k];
+      t.current[c] = term.weight;
+      t.nearest[c] = static_cast<std::int8_t>(term.distance);
     }
     const double b = bound(w, slot, J, left, nu);
     while (changed > 0) {
@@ -510,8 +511,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   result.nodes_explored = search.nodes;
   result.bound =
       search.stopped ? std::min(upper, std::max({search.best, search.floor, search.open_bound})) : search.best;
-  const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
-  finish_result(request, coverage, result);
+  finish_result(request, tables_.coverage, result);
   if (!search.stopped) result.bound = result.objective;
   result.solve_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return result;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "eisp/coverage.h"
 #include "eisp/planner.h"
 #include "eisp/planners/bnb_seen_table.h"
 
@@ -36,14 +37,11 @@ class BnbPlanner final : public Planner {
   struct Tables {
     int D = 0;
     int cols = 0;
-    std::vector<std::int32_t> term_first;  // per cell v: offsets into term_cell / term_dist
-    std::vector<std::int32_t> term_cell;   // cells c with R(c) > 0 seen from v
-    std::vector<std::int8_t> term_dist;    // |c - v|_1
-    std::vector<double> term_weight;       // lambda^|c - v|_1 R(c)
-    std::vector<double> weight;            // [c * (D + 1) + d] = lambda^d R(c)
-    std::vector<std::int32_t> count;       // [c * (D + 1) + d] = path cells at distance d of c
-    std::vector<std::int8_t> nearest;      // per cell: least d with count > 0, D + 1 if none
-    std::vector<double> current;           // per cell: weight at distance nearest (0 if none)
+    Coverage coverage;                 // the terms seen from each cell (cell, distance, weight)
+    std::vector<double> weight;        // [c * (D + 1) + d] = lambda^d R(c)
+    std::vector<std::int32_t> count;   // [c * (D + 1) + d] = path cells at distance d of c
+    std::vector<std::int8_t> nearest;  // per cell: least d with count > 0, D + 1 if none
+    std::vector<double> current;       // per cell: weight at distance nearest (0 if none)
     // Lagrangian relaxation of "each level (c, d) adds to J once": nu(c, d) in [0, Delta(c, d)]
     // is paid up front for every level not yet reached and taken off each credit of it.
     std::vector<double> delta;               // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
