@@ -173,42 +173,21 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
   EXPECT_GE(r.bound, r.objective);
 }
 
-TEST(Bnb, WarmStartsKeepTheOptimumAndInvalidOnesAreIgnored) {
+TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {
+  // The optimum as warm start and a node limit of 0: it is returned, unproven. (Warm starts that
+  // keep the optimum: the contract suite, for every backend.)
   std::mt19937 rng(21);
   BnbPlanner bnb;
   BruteForcePlanner brute;
   for (int i = 0; i < 30; ++i) {
     const Built b = build(rng, 4, 4, 4);
     const PlanResult want = brute.solve(b.request(b.dag.source()));
-    const std::vector<ProductNode> good = want.path;
-    const std::vector<ProductNode> bad{b.dag.source(), b.dag.source()};
-    for (const auto* warm : {&good, &bad}) {
-      PlanRequest req = b.request(b.dag.source());
-      req.warm_start = *warm;
-      const PlanResult got = bnb.solve(req);
-      test::expect_valid_plan(req, got);
-      EXPECT_EQ(got.status, PlanStatus::optimal);
-      EXPECT_NEAR(got.objective, want.objective, 1e-6);
-    }
-    // The optimum as warm start and no nodes at all: it is returned, unproven.
     PlanRequest req = b.request(b.dag.source(), 60, 0);
-    req.warm_start = good;
+    req.warm_start = want.path;
     const PlanResult kept = bnb.solve(req);
     EXPECT_NEAR(kept.objective, want.objective, 1e-9);
     EXPECT_EQ(kept.status, PlanStatus::node_limit);
   }
-}
-
-TEST(Bnb, SourceAtTheGoalIsTheWholePlan) {
-  Grid grid(1, 3);
-  const ProductDag dag = ProductDag::build(grid, 0, 2, 4);
-  const std::vector<double> R{1, 1, 1};
-  const ProductNode goal = dag.find(2, 2);
-  ASSERT_NE(goal, kNoNode);
-  const PlanResult r = BnbPlanner().solve(PlanRequest{&grid, &dag, goal, R, 1, 0.5, 10, INT64_MAX, {}});
-  EXPECT_EQ(r.path, std::vector<ProductNode>{goal});
-  EXPECT_EQ(r.status, PlanStatus::optimal);
-  EXPECT_NEAR(r.objective, 1.5, 1e-12);
 }
 
 TEST(BnbSeenTable, KeysAreExactAndGenerationsForget) {

@@ -175,26 +175,6 @@ TEST(Milp, NodeLimitStopsTheSearch) {
   EXPECT_NE(r.status, PlanStatus::time_limit);
 }
 
-TEST(Milp, WarmStartKeepsTheOptimumAndBadOnesAreIgnored) {
-  std::mt19937 rng(77);
-  MilpPlanner milp;
-  BruteForcePlanner brute;
-  for (int trial = 0; trial < 10; ++trial) {
-    const Instance in = random_instance(rng);
-    const PlanResult expected = brute.solve(in.request(in.dag.source()));
-    const std::vector<ProductNode> good = least_energy_path(in.dag, in.dag.source());
-    const std::vector<ProductNode> bad{in.dag.source(), in.dag.source()};
-    for (const auto* warm : {&good, &bad}) {
-      PlanRequest req = in.request(in.dag.source());
-      req.warm_start = *warm;
-      const PlanResult r = milp.solve(req);
-      test::expect_valid_plan(req, r);
-      EXPECT_EQ(r.status, PlanStatus::optimal);
-      EXPECT_NEAR(r.objective, expected.objective, 1e-6);
-    }
-  }
-}
-
 TEST(Milp, PrintsNothing) {
   const Instance in = larger_instance(4, 4, 3);
   MilpPlanner milp;

@@ -73,6 +73,44 @@ TEST_P(PlannerContract, SourceAtTheGoalIsTheOneNodePlan) {
   EXPECT_NEAR(r.objective, 1 + 0.5 + 0.5, 1e-12);  // the goal and its two neighbours
 }
 
+TEST_P(PlannerContract, SourceAtAnInnerGoalNodeIsTheOneNodePlan) {
+  // 1x3 corridor, goal at its end reached with energy 2 left: from there the plan is that node.
+  auto planner = make_planner(GetParam());
+  const Grid grid(1, 3);
+  const ProductDag dag = ProductDag::build(grid, 0, 2, 4);
+  const std::vector<double> R{1, 1, 1};
+  const ProductNode goal = dag.find(2, 2);
+  ASSERT_NE(goal, kNoNode);
+  const PlanResult r = planner->solve(PlanRequest{&grid, &dag, goal, R, 1, 0.5, 10, INT64_MAX, {}});
+  EXPECT_EQ(r.path, std::vector<ProductNode>{goal});
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_NEAR(r.objective, 1.5, 1e-12);  // cell 2 (weight 1) and cell 1 (0.5)
+}
+
+TEST_P(PlannerContract, WarmStartsKeepTheOptimumAndInvalidOnesAreIgnored) {
+  // The optimum, a least-energy path and an invalid plan as warm starts: the optimum each time.
+  auto planner = make_planner(GetParam());
+  auto brute = make_planner("brute");
+  std::mt19937 rng(21);
+  for (int i = 0; i < 30; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const test::TinyInstance t = test::random_instance(rng, 4, 4, 4);
+    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+    const PlanRequest req{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const PlanResult want = brute->solve(req);
+    const std::vector<ProductNode> warm_starts[] = {
+        want.path, least_energy_path(dag, dag.source()), {dag.source(), dag.source()}};
+    for (const auto& warm : warm_starts) {
+      PlanRequest with = req;
+      with.warm_start = warm;
+      const PlanResult got = planner->solve(with);
+      test::expect_valid_plan(with, got);
+      EXPECT_EQ(got.status, PlanStatus::optimal);
+      EXPECT_NEAR(got.objective, want.objective, 1e-6);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBackends, PlannerContract, ::testing::ValuesIn(planner_names()),
                          [](const auto& info) { return info.param; });
 
