@@ -52,9 +52,7 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   }
   // Few rewarding cells on a large grid (unobserved cells worth 0): all of them. On a small grid
   // where most cells reward, the DP stays cheaper (measured: 4x slower Table II steps otherwise).
-  int free_cells = 0;
-  for (CellId c = 0; c < cells; ++c) free_cells += grid.free(c) ? 1 : 0;
-  const bool few = positive.size() <= kMaxHigh && 4 * positive.size() <= static_cast<std::size_t>(free_cells);
+  const bool few = positive.size() <= kMaxHigh && 4 * positive.size() <= static_cast<std::size_t>(grid.free_count());
   t.high_cells.clear();
   for (CellId c = 0; c < cells; ++c)
     if (grid.free(c) && request.rewards[c] > 0 && (few || request.rewards[c] > 1.5 * mode)) t.high_cells.push_back(c);
@@ -232,6 +230,14 @@ void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::
   }
 }
 
+// root_bound with the root's nearest distances given (tighten evaluates it once per DP solve).
+double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const std::vector<std::int8_t>& nearest) {
+  double M = 0;
+  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
+    M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
+  return M + t.to_go[static_cast<std::size_t>(request.source) * kSlots + kNoSlot];
+}
+
 }  // namespace
 
 void rebuild(const PlanRequest& request, BnbPlanner::Tables& t) {
@@ -257,11 +263,7 @@ void build(const PlanRequest& request, BnbPlanner::Tables& t) {
 }
 
 double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
-  const auto nearest = root_nearest(request, t);
-  double M = 0;
-  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
-    M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
-  return M + t.to_go[static_cast<std::size_t>(request.source) * kSlots + kNoSlot];
+  return root_bound(request, t, root_nearest(request, t));
 }
 
 // Subgradient descent on the multipliers: Polyak steps theta (L - target) / |g|^2, theta halved
@@ -279,13 +281,13 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   const auto nearest = root_nearest(request, t);
   const int D = t.D, cells = static_cast<int>(nearest.size());
   std::vector<double> best_nu = t.nu;
-  double best = root_bound(request, t);
+  double best = root_bound(request, t, nearest);
   double theta = kFirstTheta;
   int stall = 0;
   std::vector<std::int32_t> credits(t.nu.size(), 0);
   std::vector<ProductNode> plan;
   for (int it = 0; it < iterations && std::chrono::steady_clock::now() < deadline; ++it) {
-    const double L = root_bound(request, t);
+    const double L = root_bound(request, t, nearest);
     if (L < best - 1e-12) {
       best = L;
       best_nu = t.nu;

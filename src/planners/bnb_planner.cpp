@@ -20,9 +20,6 @@ using Clock = std::chrono::steady_clock;
 using bnb_bound::kNoSlot;
 using bnb_bound::kSlots;
 using bnb_bound::move_direction;
-inline int next_slot(int, int m) {
-  return m;
-}
 // States with less spare energy than this skip the table of finished states (measured: their
 // repeats are rare and a look-up is a cache miss).
 constexpr int kSeenMinSpare = 4;
@@ -248,14 +245,13 @@ struct Search {
     // follows the bound and gives a strong incumbent.
     Child child[4];
     int n = 0;
-    const CellId y = x;
     // A cheap bound first: the move's credits instead of its exact gain, and the parent's shares,
     // what is left and the high cells' reach (which only shrinks along moves: need() is monotone)
     // cover what the move and its completions can add. Most children stop here.
     const High high_here = high(x, dag.energy(v));
     for (ProductNode w : dag.successors(v)) {
       const CellId z = dag.cell(w);
-      const int m = move_direction(y, z, t.cols);
+      const int m = move_direction(x, z, t.cols);
       const double optimistic = bound(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
                                           t.to_go[static_cast<std::size_t>(w) * kSlots + m],
                                       J, ordinary_left, unreached_nu, high_here);
@@ -263,13 +259,12 @@ struct Search {
         if (stopped) open_bound = std::max(open_bound, optimistic);
         continue;
       }
-      const int s = next_slot(slot, m);
       if (dag.energy(w) - to_goal[z] >= kSeenMinSpare && dag.energy(w) <= BnbSeenTable::kMaxEnergy)
         t.seen.prefetch(set_hash ^ (t.visits[z] == 0 ? t.cell_key[2 * static_cast<std::size_t>(z)] : 0) ^
                         t.cell_key[2 * static_cast<std::size_t>(z) + 1]);
       double ordinary = 0, nu_taken = 0;
       const double gain = gain_of(z, ordinary, nu_taken);
-      Child c{w, s, gain, bound_after(w, s, J + gain, ordinary, nu_taken)};
+      Child c{w, m, gain, bound_after(w, m, J + gain, ordinary, nu_taken)};
       int i = n++;
       for (; i > 0 && child[i - 1].bound < c.bound; --i) child[i] = child[i - 1];
       child[i] = c;
@@ -307,7 +302,7 @@ struct Search {
       Child pick{kNoNode, 0, 0, kNegInf};
       for (ProductNode w : dag.successors(v)) {
         const CellId z = dag.cell(w);
-        const int s = next_slot(slot, move_direction(dag.cell(v), z, t.cols));
+        const int s = move_direction(dag.cell(v), z, t.cols);
         double ordinary = 0, nu_taken = 0;
         const double gain = gain_of(z, ordinary, nu_taken);
         const double b = bound_after(w, s, J + gain, ordinary, nu_taken);
