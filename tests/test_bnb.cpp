@@ -21,19 +21,8 @@
 namespace eisp {
 namespace {
 
-struct Built {
-  test::TinyInstance t;
-  ProductDag dag;
-  PlanRequest request(ProductNode source, double time_limit = 60, std::int64_t node_limit = INT64_MAX) const {
-    return PlanRequest{&t.grid, &dag, source, t.rewards, t.D, t.lambda, time_limit, node_limit, {}};
-  }
-};
-
-Built build(std::mt19937& rng, int rows, int cols, int max_spare) {
-  Built b{test::random_instance(rng, rows, cols, max_spare), {}};
-  b.dag = ProductDag::build(b.t.grid, b.t.start, b.t.goal, b.t.energy);
-  return b;
-}
+using Built = test::BuiltInstance;
+constexpr auto build = test::random_built;
 
 // The default staging, and one that runs the Lagrangian stage (multipliers, beam search) from
 // the start: the small instances below are otherwise proven before it begins.

@@ -30,10 +30,10 @@ TEST_P(PlannerContract, OptimumEqualsEnumerationOnTinyInstances) {
   std::mt19937 rng(17);
   for (int i = 0; i < 120; ++i) {
     const int side = 3 + i % 2;
-    const test::TinyInstance t = test::random_instance(rng, side, side, 4);
+    const test::BuiltInstance b = test::random_built(rng, side, side, 4);
+    const auto& [t, dag] = b;
     SCOPED_TRACE("instance " + std::to_string(i));
-    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
-    PlanRequest req{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const PlanRequest req = b.request(dag.source());
     const PlanResult r = planner->solve(req);
     std::vector<CellId> cells;
     const double want = enumerate_best(t, dag, dag.source(), cells);
@@ -51,11 +51,11 @@ TEST_P(PlannerContract, PlansFromAnInnerNode) {
   auto planner = make_planner(GetParam());
   std::mt19937 rng(23);
   for (int i = 0; i < 40; ++i) {
-    const test::TinyInstance t = test::random_instance(rng, 4, 4, 4);
-    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+    const test::BuiltInstance b = test::random_built(rng, 4, 4, 4);
+    const auto& [t, dag] = b;
     if (dag.successors(dag.source()).empty()) continue;
     const ProductNode v = dag.successors(dag.source()).back();
-    PlanRequest req{&t.grid, &dag, v, t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const PlanRequest req = b.request(v);
     const PlanResult r = planner->solve(req);
     std::vector<CellId> cells;
     test::expect_valid_plan(req, r);
@@ -94,9 +94,9 @@ TEST_P(PlannerContract, WarmStartsKeepTheOptimumAndInvalidOnesAreIgnored) {
   std::mt19937 rng(21);
   for (int i = 0; i < 30; ++i) {
     SCOPED_TRACE("instance " + std::to_string(i));
-    const test::TinyInstance t = test::random_instance(rng, 4, 4, 4);
-    const ProductDag dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
-    const PlanRequest req{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, 60.0, INT64_MAX, {}};
+    const test::BuiltInstance b = test::random_built(rng, 4, 4, 4);
+    const ProductDag& dag = b.dag;
+    const PlanRequest req = b.request(dag.source());
     const PlanResult want = brute->solve(req);
     const std::vector<ProductNode> warm_starts[] = {
         want.path, least_energy_path(dag, dag.source()), {dag.source(), dag.source()}};

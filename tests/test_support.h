@@ -118,4 +118,19 @@ inline TinyInstance random_instance(std::mt19937& rng, int rows, int cols, int m
   }
 }
 
+// A random instance with its product DAG, and requests on it.
+struct BuiltInstance {
+  TinyInstance t;
+  ProductDag dag;
+  PlanRequest request(ProductNode source, double time_limit = 60, std::int64_t node_limit = INT64_MAX) const {
+    return PlanRequest{&t.grid, &dag, source, t.rewards, t.D, t.lambda, time_limit, node_limit, {}};
+  }
+};
+
+inline BuiltInstance random_built(std::mt19937& rng, int rows, int cols, int max_spare) {
+  BuiltInstance b{random_instance(rng, rows, cols, max_spare), {}};
+  b.dag = ProductDag::build(b.t.grid, b.t.start, b.t.goal, b.t.energy);
+  return b;
+}
+
 }  // namespace eisp::test
