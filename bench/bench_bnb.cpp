@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 
 #include "eisp/planners/bnb_bound.h"
 #include "eisp/planners/bnb_planner.h"
@@ -14,11 +15,15 @@
 
 namespace {
 
+// The first step of the runtime case (n, spare energy) = the benchmark's args.
+std::unique_ptr<eisp::FirstStep> first_step_of(const benchmark::State& state) {
+  return eisp::first_step(
+      eisp::RuntimeCase::with_spare(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
+}
+
 // Args: n, spare energy (E_eps minus the least energy to the goal).
 void BM_BnbFirstStep(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const int spare = static_cast<int>(state.range(1));
-  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  const auto step = first_step_of(state);
   const eisp::PlanRequest request = step->request(600);
   eisp::BnbPlanner planner;
   std::int64_t nodes = 0;
@@ -52,9 +57,7 @@ BENCHMARK(BM_BnbFirstStep)
 // The Lagrangian stage alone: the bound tables and the subgradient descent (100 DP solves at
 // most) of a first step, and the root bound it reaches. Args as above.
 void BM_BnbLagrangianBound(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const int spare = static_cast<int>(state.range(1));
-  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  const auto step = first_step_of(state);
   const eisp::PlanRequest request = step->request(600);
   eisp::BnbPlanner::Tables tables;
   double bound = 0;
@@ -74,7 +77,7 @@ int probe(int argc, char** argv) {
   if (argc < 5) return 2;
   const int n = std::atoi(argv[2]), spare = std::atoi(argv[3]), repeats = std::atoi(argv[4]);
   const double limit = argc > 5 ? std::atof(argv[5]) : 600;
-  const auto step = eisp::first_step({n, 2 * n - 3 + spare});
+  const auto step = eisp::first_step(eisp::RuntimeCase::with_spare(n, spare));
   eisp::BnbPlanner planner;
   for (int k = 0; k < repeats; ++k) {
     const eisp::PlanResult r = planner.solve(step->request(limit));

@@ -263,13 +263,13 @@ void bench(const BenchArgs& args) {
 
   std::printf("## Larger grids, spare energy 6\n\n");
   const std::vector<int> larger = args.quick ? std::vector<int>{12} : std::vector<int>{12, 16, 20, 32};
-  for (int n : larger) rows.push_back(measure("larger", {n, 2 * n - 3 + 6}, true, args));
+  for (int n : larger) rows.push_back(measure("larger", RuntimeCase::with_spare(n, 6), true, args));
   print_table(rows, "larger", args);
 
   std::printf("## Spare energy sweep (E_eps minus the least energy to the goal)\n\n");
   for (int n : {10, 20}) {
     for (int spare = 6; spare <= (args.quick ? 8 : 30); spare += 2)
-      rows.push_back(measure("sweep", {n, 2 * n - 3 + spare}, args.sweep_cbc, args));
+      rows.push_back(measure("sweep", RuntimeCase::with_spare(n, spare), args.sweep_cbc, args));
   }
   print_table(rows, "sweep", args);
 

@@ -15,7 +15,9 @@ struct RuntimeCase {
   int n = 0;      // n x n grid, start [0, 0], goal [n-1, n-2]
   int E_eps = 0;  // motion energy of the first step
   std::string label() const;
-  int spare() const { return E_eps - (2 * n - 3); }  // E_eps minus the least energy to the goal
+  // The least energy to the goal is 2n - 3; spare = E_eps minus it.
+  static RuntimeCase with_spare(int n, int spare) { return {n, 2 * n - 3 + spare}; }
+  int spare() const { return E_eps - with_spare(n, 0).E_eps; }
 };
 
 // Service energy fixed for every case: E_kappa = 6 (N = 3 Biomarkers), E = E_eps + 6.
