@@ -1,10 +1,9 @@
 // eisp: the command-line tool. Parses, dispatches to a subcommand, maps errors to exit codes:
-// 0 success, 2 bad input or usage, 1 internal error (issue 6).
+// 0 success, 2 bad input or usage, 1 internal error.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "commands/commands.h"
 #include "eisp/input_error.h"

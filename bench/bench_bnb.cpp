@@ -1,5 +1,5 @@
 // Google Benchmark of the bnb inner loop: one first-step solve (tables, DP and search) of the
-// runtime-table instances (paper Table II and the larger grids of issue 3), and the Lagrangian
+// runtime-table instances (paper Table II and larger grids beyond the paper), and the Lagrangian
 // stage (tables and subgradient descent) alone.
 #include <benchmark/benchmark.h>
 
@@ -9,9 +9,9 @@
 #include <cstring>
 #include <memory>
 
-#include "eisp/planners/bnb_bound.h"
-#include "eisp/planners/bnb_planner.h"
-#include "eisp/planners/bnb_runtime_instances.h"
+#include "eisp/planning/planners/bnb_bound.h"
+#include "eisp/planning/planners/bnb_planner.h"
+#include "eisp/planning/planners/bnb_runtime_instances.h"
 
 namespace {
 

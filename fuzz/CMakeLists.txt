@@ -1,4 +1,4 @@
-# The libFuzzer target over the scenario reader, the validator and one planning step (issue 6).
+# The libFuzzer target over the scenario reader, the validator and one planning step.
 # scripts/fuzz.sh configures a clang build with -fsanitize=fuzzer-no-link on everything (so the
 # library is coverage-instrumented) and with EISP_SANITIZE (address, undefined).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

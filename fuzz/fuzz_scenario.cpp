@@ -1,20 +1,19 @@
-// libFuzzer target (issue 6 item 4): arbitrary bytes through the scenario reader and validator,
+// libFuzzer target: arbitrary bytes through the scenario reader and validator,
 // and, for the small worlds that pass, one planning step with each fast backend. Input errors
 // are the expected outcome; any other exception, a sanitizer report or an invalid plan is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
-#include <nlohmann/json.hpp>
-
 #include "eisp/input_error.h"
-#include "eisp/mission.h"
-#include "eisp/planner.h"
-#include "eisp/product_dag.h"
-#include "eisp/scenario_io.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/planning/planner.h"
+#include "eisp/planning/product_dag.h"
+#include "eisp/world/mission.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and
-# runs it there (issue 6 item 5). The eisp binary that the end-to-end tests run is sanitized
+# runs it there. The eisp binary that the end-to-end tests run is sanitized
 # too. Browser and rendering tests, benchmarks and the CBC-heavy suites (oracle, evaluation,
 # milp: their time is spent inside CBC, which is not instrumented) are left out to keep this
 # within a few minutes on two cores; the milp backend is still exercised by the contract and

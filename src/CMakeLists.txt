@@ -1,32 +1,35 @@
+# The eisp library. The folders follow the data path: model (what the world is made of) ->
+# world (truth, rules, the online loop) -> planning (the paper's machinery) -> planners (its
+# backends), with evaluation and io on top. render/ is a library of its own.
 add_library(eisp
-  grid.cpp
-  refinement.cpp
   rng.cpp
-  planner_options.cpp
-  scenario.cpp
-  environment.cpp
-  tracking_model.cpp
-  energy_split.cpp
-  product_dag.cpp
-  rewards.cpp
-  coverage.cpp
-  planner.cpp
-  planners/brute_force_planner.cpp
-  planners/milp_planner.cpp
-  planners/bnb_planner.cpp
-  planners/bnb_bound.cpp
-  planners/bnb_runtime_instances.cpp
-  mission.cpp
-  scenario_io.cpp
-  trace_io.cpp
-  atomic_file.cpp
-  oracle.cpp
-  oracle_milp.cpp
-  scenario_generator.cpp
-  evaluation.cpp
-  evaluation_cases.cpp
-  evaluation_report.cpp
-  evaluation_io.cpp
+  model/grid.cpp
+  model/refinement.cpp
+  model/scenario.cpp
+  model/environment.cpp
+  model/tracking_model.cpp
+  planning/planner_options.cpp
+  planning/energy_split.cpp
+  planning/product_dag.cpp
+  planning/rewards.cpp
+  planning/coverage.cpp
+  planning/planner.cpp
+  planning/planners/brute_force_planner.cpp
+  planning/planners/milp_planner.cpp
+  planning/planners/bnb_planner.cpp
+  planning/planners/bnb_bound.cpp
+  planning/planners/bnb_runtime_instances.cpp
+  world/mission.cpp
+  io/scenario_io.cpp
+  io/trace_io.cpp
+  io/atomic_file.cpp
+  evaluation/oracle.cpp
+  evaluation/oracle_milp.cpp
+  evaluation/scenario_generator.cpp
+  evaluation/evaluation.cpp
+  evaluation/evaluation_cases.cpp
+  evaluation/evaluation_report.cpp
+  evaluation/evaluation_io.cpp
 )
 target_include_directories(eisp PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(eisp PRIVATE ${EISP_WARNINGS})

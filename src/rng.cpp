@@ -6,7 +6,8 @@ std::uint64_t Rng::below(std::uint64_t n) {
   // Rejection sampling keeps the draw exactly uniform.
   const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
   std::uint64_t v;
-  do v = engine_(); while (v >= limit);
+  do v = engine_();
+  while (v >= limit);
   return v % n;
 }
 

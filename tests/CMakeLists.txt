@@ -26,7 +26,7 @@ eisp_add_test(test_evaluation test_evaluation.cpp)
 eisp_add_test(test_milp test_milp.cpp)
 eisp_add_test(test_bnb test_bnb.cpp)
 
-# Pictures, plots and the replay page (issue 5).
+# Pictures, plots and the replay page.
 eisp_add_test(test_render test_render.cpp)
 eisp_add_test(test_errors test_errors.cpp)
 eisp_add_test(test_safety test_safety.cpp)

@@ -1,4 +1,4 @@
-// The bnb backend (issue 3): its optimum equals brute force and CBC, whole missions agree with
+// The bnb backend: its optimum equals brute force and CBC, whole missions agree with
 // CBC step by step, and stopped searches return valid plans with admissible bounds.
 #include <gtest/gtest.h>
 
@@ -6,16 +6,16 @@
 #include <chrono>
 #include <random>
 
-#include "eisp/coverage.h"
-#include "eisp/energy_split.h"
-#include "eisp/mission.h"
-#include "eisp/planners/bnb_bound.h"
-#include "eisp/planners/bnb_planner.h"
-#include "eisp/planners/bnb_runtime_instances.h"
-#include "eisp/planners/bnb_seen_table.h"
-#include "eisp/planners/brute_force_planner.h"
-#include "eisp/planners/milp_planner.h"
-#include "eisp/scenario_generator.h"
+#include "eisp/evaluation/scenario_generator.h"
+#include "eisp/planning/coverage.h"
+#include "eisp/planning/energy_split.h"
+#include "eisp/planning/planners/bnb_bound.h"
+#include "eisp/planning/planners/bnb_planner.h"
+#include "eisp/planning/planners/bnb_runtime_instances.h"
+#include "eisp/planning/planners/bnb_seen_table.h"
+#include "eisp/planning/planners/brute_force_planner.h"
+#include "eisp/planning/planners/milp_planner.h"
+#include "eisp/world/mission.h"
 #include "test_support.h"
 
 namespace eisp {

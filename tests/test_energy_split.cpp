@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "eisp/energy_split.h"
 #include "eisp/input_error.h"
+#include "eisp/planning/energy_split.h"
 #include "test_support.h"
 
 namespace eisp {

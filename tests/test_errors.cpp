@@ -1,4 +1,4 @@
-// Bad input through the real `eisp run` binary (issue 6): every row of the table in
+// Bad input through the real `eisp run` binary: every row of the table in
 // docs/errors.md is run and must give exactly its message and exit code and leave no trace file
 // behind. The table is the one source of truth: this test reads it, so the two cannot disagree.
 #include <gtest/gtest.h>
@@ -22,15 +22,17 @@ const std::string kTable = std::string(EISP_TEST_DATA) + "/../../docs/errors.md"
 const std::string kEllipsis = " \u2026";
 
 struct ErrorRow {
-  std::string file;     // in tests/data/bad
-  std::string args;     // extra arguments of `eisp run`
-  std::string what;     // the bad input, in words
+  std::string file;  // in tests/data/bad
+  std::string args;  // extra arguments of `eisp run`
+  std::string what;  // the bad input, in words
   int exit_code = 0;
   std::string message;  // stderr after "eisp: error: ", <file> standing for the scenario path
   int line = 0;         // in docs/errors.md, for failure messages
 };
 
-void PrintTo(const ErrorRow& row, std::ostream* os) { *os << row.file << (row.args.empty() ? "" : " " + row.args); }
+void PrintTo(const ErrorRow& row, std::ostream* os) {
+  *os << row.file << (row.args.empty() ? "" : " " + row.args);
+}
 
 std::string trim(std::string s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '`')) s.erase(s.begin());
@@ -59,7 +61,9 @@ std::vector<ErrorRow> table_rows() {
   return rows;
 }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string quoted(const std::string& s) {
+  return "'" + s + "'";
+}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size()) s.replace(p, from.size(), to);
@@ -152,9 +156,9 @@ TEST(ExitCodes, FailingRunLeavesAnExistingTraceUntouched) {
 
 TEST(ExitCodes, UsageErrorsExitTwoWithAMessage) {
   const std::string base = quoted(kBad + "/base.json");
-  for (const std::string& args : {std::string(""), std::string("run"), std::string("frobnicate"),
-                                 "run " + base + " --no-such-flag", "run " + base + " --planner gurobi",
-                                 "run " + base + " --lambda", "run " + base + " --time-limit-s soon"}) {
+  for (const std::string& args :
+       {std::string(""), std::string("run"), std::string("frobnicate"), "run " + base + " --no-such-flag",
+        "run " + base + " --planner gurobi", "run " + base + " --lambda", "run " + base + " --time-limit-s soon"}) {
     SCOPED_TRACE("eisp " + args);
     const auto r = test::run_eisp(args);
     EXPECT_EQ(r.exit_code, 2);
@@ -185,9 +189,10 @@ TEST(ExitCodes, UnwritableOutputPathsAreRefusedBeforeTheWork) {
   } cases[] = {
       {"run " + scenario + " --trace " + quoted(missing),
        "--trace: " + missing + ": the directory " + (dir / "no_such_dir").string() + " does not exist"},
-      {"run " + scenario + " --trace " + quoted(dir.string()), "--trace: " + dir.string() + ": is a directory, not a file"},
-      {"bench --quick --json " + quoted(missing), "--json: " + missing + ": the directory " +
-                                                      (dir / "no_such_dir").string() + " does not exist"},
+      {"run " + scenario + " --trace " + quoted(dir.string()),
+       "--trace: " + dir.string() + ": is a directory, not a file"},
+      {"bench --quick --json " + quoted(missing),
+       "--json: " + missing + ": the directory " + (dir / "no_such_dir").string() + " does not exist"},
       {"bench --quick --plot " + quoted((dir / "plot.pdf").string()),
        "--plot: '" + (dir / "plot.pdf").string() + "': picture files must end in .png or .svg"},
       {"evaluate --cases paper --scenarios 1 --out " + quoted(file + "/sub"),

@@ -11,11 +11,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "eisp/energy_split.h"
-#include "eisp/evaluation.h"
+#include "eisp/evaluation/evaluation.h"
+#include "eisp/evaluation/oracle.h"
 #include "eisp/input_error.h"
-#include "eisp/oracle.h"
-#include "eisp/scenario_io.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/planning/energy_split.h"
 
 namespace eisp {
 namespace {

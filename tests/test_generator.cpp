@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "eisp/environment.h"
+#include "eisp/evaluation/scenario_generator.h"
 #include "eisp/input_error.h"
-#include "eisp/scenario_generator.h"
+#include "eisp/model/environment.h"
 
 namespace eisp {
 namespace {

@@ -5,8 +5,8 @@
 #include <random>
 #include <thread>
 
-#include "eisp/planners/brute_force_planner.h"
-#include "eisp/planners/milp_planner.h"
+#include "eisp/planning/planners/brute_force_planner.h"
+#include "eisp/planning/planners/milp_planner.h"
 #include "test_support.h"
 
 namespace eisp {

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "eisp/mission.h"
+#include "eisp/world/mission.h"
 #include "test_support.h"
 
 namespace eisp {

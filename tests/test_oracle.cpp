@@ -6,9 +6,9 @@
 #include <functional>
 #include <set>
 
+#include "eisp/evaluation/oracle.h"
+#include "eisp/evaluation/scenario_generator.h"
 #include "eisp/input_error.h"
-#include "eisp/oracle.h"
-#include "eisp/scenario_generator.h"
 
 namespace eisp {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "eisp/planner.h"
+#include "eisp/planning/planner.h"
 #include "test_support.h"
 
 namespace eisp {

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "eisp/input_error.h"
-#include "eisp/product_dag.h"
+#include "eisp/planning/product_dag.h"
 #include "test_support.h"
 
 namespace eisp {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "eisp/input_error.h"
-#include "eisp/refinement.h"
+#include "eisp/model/refinement.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -17,17 +17,10 @@ struct Expected {
 // Hand-computed: e.g. P(Fossil | Rock) = 0.5 * 0.6 + 0.5 * 0.1 = 0.35,
 // P(Biomarker | Soil) = 0.4 * 0.7 + 0.6 * 0.1 = 0.34, P(Fossil | root) = 0.4 * 0.35 = 0.14.
 const Expected kMars[] = {
-    {2, "Rock", 0.35, 0.0, 0.65},
-    {2, "Soil", 0.0, 0.34, 0.66},
-    {2, "Flat", 0.0, 0.0, 1.0},
-    {1, "Sedimentary", 0.6, 0.0, 0.4},
-    {1, "Igneous", 0.1, 0.0, 0.9},
-    {1, "Organic_Soil", 0.0, 0.7, 0.3},
-    {1, "Dry_Soil", 0.0, 0.1, 0.9},
-    {1, "No_Sample", 0.0, 0.0, 1.0},
-    {0, "Fossil", 1.0, 0.0, 0.0},
-    {0, "Biomarker", 0.0, 1.0, 0.0},
-    {0, "No_Sample", 0.0, 0.0, 1.0},
+    {2, "Rock", 0.35, 0.0, 0.65},      {2, "Soil", 0.0, 0.34, 0.66},    {2, "Flat", 0.0, 0.0, 1.0},
+    {1, "Sedimentary", 0.6, 0.0, 0.4}, {1, "Igneous", 0.1, 0.0, 0.9},   {1, "Organic_Soil", 0.0, 0.7, 0.3},
+    {1, "Dry_Soil", 0.0, 0.1, 0.9},    {1, "No_Sample", 0.0, 0.0, 1.0}, {0, "Fossil", 1.0, 0.0, 0.0},
+    {0, "Biomarker", 0.0, 1.0, 0.0},   {0, "No_Sample", 0.0, 0.0, 1.0},
 };
 
 TEST(Refinement, MarsProbabilitiesOfEveryNode) {

@@ -2,6 +2,7 @@
 // cells), the summary sheet, the replay page and the result plots, on tests/data/trace_small.json.
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -9,8 +10,6 @@
 #include <regex>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "eisp/input_error.h"
 #include "eisp/render/colour_map.h"
@@ -29,8 +28,7 @@ const std::string kTrace = std::string(EISP_TEST_DATA) + "/trace_small.json";
 
 fs::path scratch_dir(const std::string& name) {
   // The pid keeps concurrent runs of the suite (parallel ctest, two build trees) apart.
-  const fs::path dir =
-      fs::temp_directory_path() / ("eisp_test_render_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("eisp_test_render_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -43,7 +41,9 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-nlohmann::json fixture_json() { return nlohmann::json::parse(slurp(kTrace)); }
+nlohmann::json fixture_json() {
+  return nlohmann::json::parse(slurp(kTrace));
+}
 
 // A decoded PNG, for reading pixels back.
 struct Png {
@@ -53,8 +53,7 @@ struct Png {
   int width() const { return cairo_image_surface_get_width(surface); }
   int height() const { return cairo_image_surface_get_height(surface); }
   Rgb at(int x, int y) const {
-    const unsigned char* row = cairo_image_surface_get_data(surface) +
-                               y * cairo_image_surface_get_stride(surface);
+    const unsigned char* row = cairo_image_surface_get_data(surface) + y * cairo_image_surface_get_stride(surface);
     const std::uint32_t px = reinterpret_cast<const std::uint32_t*>(row)[x];
     return {((px >> 16) & 0xff) / 255.0, ((px >> 8) & 0xff) / 255.0, (px & 0xff) / 255.0};
   }
@@ -188,10 +187,10 @@ TEST(RenderFigures, StepSvgDrawsOneCellSizedRectanglePerCellWithItsRewardColour)
   write_step_figure(t, 1, svg.string());
   const std::string text = slurp(svg);
   const FigureGeometry g = step_figure_geometry(t);
-  EXPECT_NE(text.find("width=\"" + std::to_string(static_cast<int>(g.width)) + "px\""),
-            std::string::npos);
+  EXPECT_NE(text.find("width=\"" + std::to_string(static_cast<int>(g.width)) + "px\""), std::string::npos);
   // Cairo writes a filled rectangle as a closed 4-point path; find those of a cell's size.
-  const std::regex rect(R"re(fill:rgb\(([0-9.]+)%,([0-9.]+)%,([0-9.]+)%\);[^"]*" d="M ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) Z)re");
+  const std::regex rect(
+      R"re(fill:rgb\(([0-9.]+)%,([0-9.]+)%,([0-9.]+)%\);[^"]*" d="M ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) L ([0-9.]+) ([0-9.]+) Z)re");
   const RewardColourScale scale = mission_colour_scale(t);
   int cells = 0;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), rect); it != std::sregex_iterator(); ++it) {
@@ -264,8 +263,7 @@ TEST(RenderReplay, SymbolsCannotEndTheDataBlock) {
   const std::string page = build_replay_page(parse_trace(j));
   // The template has exactly two script elements; the symbol adds no closing tag.
   std::size_t closes = 0;
-  for (std::size_t at = page.find("</script>"); at != std::string::npos; at = page.find("</script>", at + 1))
-    ++closes;
+  for (std::size_t at = page.find("</script>"); at != std::string::npos; at = page.find("</script>", at + 1)) ++closes;
   EXPECT_EQ(closes, 2u);
   EXPECT_NE(page.find("<\\/script>"), std::string::npos);
 }

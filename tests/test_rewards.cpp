@@ -3,10 +3,10 @@
 
 #include <random>
 
-#include "eisp/coverage.h"
-#include "eisp/environment.h"
-#include "eisp/rewards.h"
-#include "eisp/tracking_model.h"
+#include "eisp/model/environment.h"
+#include "eisp/model/tracking_model.h"
+#include "eisp/planning/coverage.h"
+#include "eisp/planning/rewards.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -41,10 +41,11 @@ TEST(Rewards, FourCasesByHand) {
   EXPECT_NEAR(at(1, 1), 0.6 * 8, 1e-12);   // Sedimentary, seen from distance 1
   EXPECT_NEAR(at(2, 1), 0.34 * 6, 1e-12);  // Soil, seen from distance 2
   // Observed, not visited, no target below: r_eps.
-  EXPECT_NEAR(at(0, 3), 0.1, 1e-12);       // Flat
+  EXPECT_NEAR(at(0, 3), 0.1, 1e-12);  // Flat
   // Unobserved: N * sum r / (|X \ Obs| * |L|) = 2 * 14 / (7 * 2); 9 of 16 cells are observed.
   EXPECT_EQ(tm.unobserved_count(), 7);
-  for (auto [r, c] : {std::pair{1, 3}, {2, 2}, {2, 3}, {3, 0}, {3, 1}, {3, 2}, {3, 3}}) EXPECT_NEAR(at(r, c), 2.0, 1e-12);
+  for (auto [r, c] : {std::pair{1, 3}, {2, 2}, {2, 3}, {3, 0}, {3, 1}, {3, 2}, {3, 3}})
+    EXPECT_NEAR(at(r, c), 2.0, 1e-12);
 }
 
 TEST(Rewards, UnobservedRewardWithNoServiceEnergyIsZero) {
@@ -64,7 +65,8 @@ TEST(Coverage, MatchesTheDefinitionOnRandomPaths) {
     const int n = 1 + static_cast<int>(rng() % 6);
     for (int k = 0; k < n; ++k) {
       CellId x;
-      do x = static_cast<CellId>(rng() % t.grid.size()); while (t.grid.blocked(x));
+      do x = static_cast<CellId>(rng() % t.grid.size());
+      while (t.grid.blocked(x));
       visited.push_back(x);
     }
     EXPECT_NEAR(cov.objective(visited), test::coverage_by_definition(t.grid, t.rewards, t.D, t.lambda, visited), 1e-9);

@@ -1,20 +1,19 @@
-// Safe anytime planning (issue 6 item 3): every backend, stopped by a tiny time limit or a node
+// Safe anytime planning (SPEC §6, time_limit_s): every backend, stopped by a tiny time limit or a node
 // limit on a large world, still returns a valid plan to the goal with a proven bound and says it
 // stopped, and a whole mission under such limits reaches the goal without running out of energy.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "eisp/coverage.h"
-#include "eisp/energy_split.h"
-#include "eisp/mission.h"
-#include "eisp/planner.h"
-#include "eisp/scenario_io.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/planning/coverage.h"
+#include "eisp/planning/energy_split.h"
+#include "eisp/planning/planner.h"
+#include "eisp/world/mission.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -66,7 +65,9 @@ struct Case {
   bool rough;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.backend << (c.rough ? " rough" : " open"); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.backend << (c.rough ? " rough" : " open");
+}
 
 std::string case_name(const testing::TestParamInfo<Case>& info) {
   return info.param.backend + (info.param.rough ? "_rough" : "_open");
@@ -137,8 +138,7 @@ TEST_P(Safety, TinyTimeLimitReturnsAValidPlanWithABound) {
   const PlanResult plan = planner_->solve(request);
   test::expect_valid_plan(request, plan);
   // 900 cells with 40 spare energy cannot be solved to optimality in 0.1 ms.
-  EXPECT_TRUE(plan.status == PlanStatus::time_limit || plan.status == PlanStatus::fallback)
-      << to_string(plan.status);
+  EXPECT_TRUE(plan.status == PlanStatus::time_limit || plan.status == PlanStatus::fallback) << to_string(plan.status);
   EXPECT_FALSE(plan.proven_optimal());
   // The first move is taken safely.
   mission.advance(plan);

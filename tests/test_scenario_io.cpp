@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "eisp/input_error.h"
-#include "eisp/mission.h"
-#include "eisp/trace_io.h"
+#include "eisp/io/trace_io.h"
+#include "eisp/world/mission.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -13,7 +13,9 @@ namespace {
 
 using nlohmann::json;
 
-json mars_json() { return scenario_to_json(test::mars()); }
+json mars_json() {
+  return scenario_to_json(test::mars());
+}
 
 std::string error_of(const json& doc) {
   try {
@@ -90,7 +92,8 @@ TEST(TraceIo, FollowsSpecFieldByField) {
   auto planner = make_planner("bnb");
   const MissionTrace trace = run_mission(s, *planner);
   const json j = trace_to_json(s, trace);
-  for (const char* key : {"allocation", "product", "environment", "steps", "result"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"allocation", "product", "environment", "steps", "result"})
+    EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"E", "E_goal", "E_kappa", "E_eps", "N"}) EXPECT_TRUE(j["allocation"].contains(key)) << key;
   EXPECT_EQ(j["allocation"]["E"], 22);
   EXPECT_EQ(j["product"]["nodes"], trace.product_nodes);
@@ -98,8 +101,8 @@ TEST(TraceIo, FollowsSpecFieldByField) {
   ASSERT_EQ(j["environment"].size(), 8u);
   EXPECT_EQ(j["environment"][2][3].back(), "Fossil");
   EXPECT_EQ(j["environment"][2][3].size(), 3u);  // levels D..0
-  for (const char* key : {"reached_goal", "service_reward", "targets_serviced", "moves", "motion_energy_used",
-                          "service_energy_used"})
+  for (const char* key :
+       {"reached_goal", "service_reward", "targets_serviced", "moves", "motion_energy_used", "service_energy_used"})
     EXPECT_TRUE(j["result"].contains(key)) << key;
   const json& steps = j["steps"];
   ASSERT_EQ(steps.size(), trace.steps.size());

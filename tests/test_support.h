@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "eisp/grid.h"
-#include "eisp/planner.h"
-#include "eisp/product_dag.h"
-#include "eisp/scenario.h"
-#include "eisp/scenario_io.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/model/grid.h"
+#include "eisp/model/scenario.h"
+#include "eisp/planning/planner.h"
+#include "eisp/planning/product_dag.h"
 
 namespace eisp::test {
 

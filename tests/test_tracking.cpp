@@ -3,8 +3,8 @@
 
 #include <cstdlib>
 
-#include "eisp/environment.h"
-#include "eisp/tracking_model.h"
+#include "eisp/model/environment.h"
+#include "eisp/model/tracking_model.h"
 #include "test_support.h"
 
 namespace eisp {

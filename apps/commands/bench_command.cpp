@@ -1,5 +1,5 @@
 // `eisp bench`: the runtime table of the paper (Table II) for both backends in one run, larger
-// grids, a sweep of spare energy and a whole Mars mission (issue 3 item 4).
+// grids, a sweep of spare energy and a whole Mars mission.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -13,11 +13,11 @@
 
 #include "commands/commands.h"
 #include "commands/output_paths.h"
-#include "eisp/atomic_file.h"
+#include "eisp/evaluation/scenario_generator.h"
 #include "eisp/input_error.h"
-#include "eisp/planners/bnb_runtime_instances.h"
+#include "eisp/io/atomic_file.h"
+#include "eisp/planning/planners/bnb_runtime_instances.h"
 #include "eisp/render/plots.h"
-#include "eisp/scenario_generator.h"
 
 namespace eisp::cli {
 

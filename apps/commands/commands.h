@@ -16,4 +16,3 @@ void add_render_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 
 }  // namespace eisp::cli
-

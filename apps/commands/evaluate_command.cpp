@@ -12,9 +12,9 @@
 #include "commands/evaluation_output.h"
 #include "commands/output_paths.h"
 #include "commands/planner_flags.h"
-#include "eisp/atomic_file.h"
-#include "eisp/evaluation.h"
+#include "eisp/evaluation/evaluation.h"
 #include "eisp/input_error.h"
+#include "eisp/io/atomic_file.h"
 
 namespace eisp::cli {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "eisp/evaluation.h"
+#include "eisp/evaluation/evaluation.h"
 
 namespace eisp::cli {
 

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
-#include "eisp/atomic_file.h"
-#include "eisp/scenario_generator.h"
-#include "eisp/scenario_io.h"
+#include "eisp/evaluation/scenario_generator.h"
+#include "eisp/io/atomic_file.h"
+#include "eisp/io/scenario_io.h"
 
 namespace eisp::cli {
 

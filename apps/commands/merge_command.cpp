@@ -6,8 +6,8 @@
 #include "commands/commands.h"
 #include "commands/evaluation_output.h"
 #include "commands/output_paths.h"
-#include "eisp/atomic_file.h"
-#include "eisp/evaluation.h"
+#include "eisp/evaluation/evaluation.h"
+#include "eisp/io/atomic_file.h"
 
 namespace eisp::cli {
 

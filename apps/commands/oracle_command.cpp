@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
-#include "eisp/environment.h"
-#include "eisp/oracle.h"
-#include "eisp/scenario_io.h"
+#include "eisp/evaluation/oracle.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/model/environment.h"
 
 namespace eisp::cli {
 

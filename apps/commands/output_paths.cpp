@@ -1,7 +1,7 @@
 #include "commands/output_paths.h"
 
-#include "eisp/atomic_file.h"
 #include "eisp/input_error.h"
+#include "eisp/io/atomic_file.h"
 #include "eisp/render/canvas.h"
 
 namespace eisp::cli {

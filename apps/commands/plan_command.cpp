@@ -5,9 +5,9 @@
 
 #include "commands/commands.h"
 #include "commands/planner_flags.h"
-#include "eisp/mission.h"
-#include "eisp/scenario_io.h"
-#include "eisp/trace_io.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/io/trace_io.h"
+#include "eisp/world/mission.h"
 
 namespace eisp::cli {
 

@@ -1,7 +1,7 @@
 #include "commands/planner_flags.h"
 
 #include "eisp/input_error.h"
-#include "eisp/planner.h"
+#include "eisp/planning/planner.h"
 
 namespace eisp::cli {
 
@@ -35,7 +35,8 @@ void PlannerFlags::apply(Scenario& scenario) const {
   if (service_energy_) {
     const int to_goal = scenario.grid.least_energy_from(scenario.start)[scenario.goal];
     if (*service_energy_ < 0 || scenario.energy - *service_energy_ < to_goal)
-      throw InputError("--service-energy", std::to_string(*service_energy_) + " leaves E_eps below the least energy to the goal, " +
+      throw InputError("--service-energy", std::to_string(*service_energy_) +
+                                               " leaves E_eps below the least energy to the goal, " +
                                                std::to_string(to_goal));
     scenario.planner.service_energy = service_energy_;
   }

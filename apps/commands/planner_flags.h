@@ -2,13 +2,12 @@
 // (include/eisp/planner_options.h): --planner, --lambda, --time-limit-s, ...
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <map>
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
-#include "eisp/scenario.h"
+#include "eisp/model/scenario.h"
 
 namespace eisp::cli {
 

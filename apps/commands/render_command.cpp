@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "commands/commands.h"
-#include "eisp/atomic_file.h"
+#include "eisp/io/atomic_file.h"
 #include "eisp/render/mission_figures.h"
 #include "eisp/render/trace.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "commands/commands.h"
-#include "eisp/atomic_file.h"
+#include "eisp/io/atomic_file.h"
 #include "eisp/render/replay_page.h"
 #include "eisp/render/trace.h"
 

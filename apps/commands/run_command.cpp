@@ -5,10 +5,10 @@
 
 #include "commands/commands.h"
 #include "commands/planner_flags.h"
-#include "eisp/atomic_file.h"
-#include "eisp/mission.h"
-#include "eisp/scenario_io.h"
-#include "eisp/trace_io.h"
+#include "eisp/io/atomic_file.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/io/trace_io.h"
+#include "eisp/world/mission.h"
 
 namespace eisp::cli {
 

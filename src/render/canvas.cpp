@@ -1,12 +1,12 @@
 // Cairo surfaces for PNG and SVG output and the text helpers (see canvas.h).
 #include "eisp/render/canvas.h"
 
+#include <cairo-svg.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
-
-#include <cairo-svg.h>
 
 #include "eisp/input_error.h"
 #include "output_file.h"
@@ -41,8 +41,7 @@ ImageFormat image_format_of(const std::string& path) {
 Canvas::Canvas(ImageFormat format, double width, double height)
     : format_(format), width_(std::ceil(width)), height_(std::ceil(height)) {
   if (format_ == ImageFormat::png) {
-    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_),
-                                          static_cast<int>(height_));
+    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_), static_cast<int>(height_));
   } else {
     surface_ = cairo_svg_surface_create_for_stream(append_to_string, &svg_bytes_, width_, height_);
     // Pixel units, so that the SVG and the PNG of one picture have the same size.
@@ -69,14 +68,17 @@ std::string Canvas::encode() {
   }
   std::string png;
   const cairo_status_t status = cairo_surface_write_to_png_stream(surface_, append_to_string, &png);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status));
+  if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status));
   return png;
 }
 
-void Canvas::save(const std::string& path) { write_output_file(path, encode()); }
+void Canvas::save(const std::string& path) {
+  write_output_file(path, encode());
+}
 
-void set_colour(cairo_t* cr, Rgb c, double alpha) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+void set_colour(cairo_t* cr, Rgb c, double alpha) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
 
 double text_width(cairo_t* cr, const std::string& text, double size, bool bold) {
   select_font(cr, size, bold);

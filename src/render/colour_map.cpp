@@ -8,7 +8,9 @@
 namespace eisp::render {
 namespace {
 
-Rgb rgb255(int r, int g, int b) { return {r / 255.0, g / 255.0, b / 255.0}; }
+Rgb rgb255(int r, int g, int b) {
+  return {r / 255.0, g / 255.0, b / 255.0};
+}
 
 Rgb mix(Rgb a, Rgb b, double t) {
   return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
@@ -31,14 +33,18 @@ RewardColourScale RewardColourScale::for_rewards(const std::vector<double>& rewa
 
 const std::vector<ColourStop>& RewardColourScale::positive_stops() {
   static const std::vector<ColourStop> stops = {
-      {0.0, rgb255(255, 255, 204)}, {0.125, rgb255(255, 237, 160)}, {0.25, rgb255(254, 217, 118)},
-      {0.375, rgb255(254, 178, 76)}, {0.5, rgb255(253, 141, 60)},   {0.625, rgb255(252, 78, 42)},
-      {0.75, rgb255(227, 26, 28)},   {0.875, rgb255(189, 0, 38)},   {1.0, rgb255(128, 0, 38)}};
+      {0.0, rgb255(255, 255, 204)},  {0.125, rgb255(255, 237, 160)}, {0.25, rgb255(254, 217, 118)},
+      {0.375, rgb255(254, 178, 76)}, {0.5, rgb255(253, 141, 60)},    {0.625, rgb255(252, 78, 42)},
+      {0.75, rgb255(227, 26, 28)},   {0.875, rgb255(189, 0, 38)},    {1.0, rgb255(128, 0, 38)}};
   return stops;
 }
 
-Rgb RewardColourScale::negative_near_zero() { return rgb255(176, 196, 222); }
-Rgb RewardColourScale::negative_at_min() { return rgb255(70, 100, 150); }
+Rgb RewardColourScale::negative_near_zero() {
+  return rgb255(176, 196, 222);
+}
+Rgb RewardColourScale::negative_at_min() {
+  return rgb255(70, 100, 150);
+}
 
 Rgb RewardColourScale::colour(double reward) const {
   if (reward < 0) {

@@ -7,8 +7,7 @@
 
 namespace eisp::render::marks {
 
-void target_diamond(cairo_t* cr, double cx, double cy, double half, TargetState state,
-                    const std::string& mark) {
+void target_diamond(cairo_t* cr, double cx, double cy, double half, TargetState state, const std::string& mark) {
   cairo_save(cr);
   cairo_move_to(cr, cx, cy - half);
   cairo_line_to(cr, cx + half, cy);
@@ -35,8 +34,7 @@ void target_diamond(cairo_t* cr, double cx, double cy, double half, TargetState 
   const std::string text = state == TargetState::serviced ? "\u2713" : mark;
   const Rgb ink = state == TargetState::hidden ? kTarget : Rgb{1, 1, 1};
   draw_text(cr, cx, cy, text,
-            {fitting_size(cr, text, half * 1.1, half * 0.95, true), true, ink, Align::centre,
-             Align::centre});
+            {fitting_size(cr, text, half * 1.1, half * 0.95, true), true, ink, Align::centre, Align::centre});
   cairo_restore(cr);
 }
 
@@ -107,8 +105,7 @@ void blocked_cell(cairo_t* cr, double x, double y, double w, double h) {
   cairo_restore(cr);
 }
 
-void inset_outline(cairo_t* cr, double x, double y, double w, double h, double width, Rgb colour,
-                   bool dashed) {
+void inset_outline(cairo_t* cr, double x, double y, double w, double h, double width, Rgb colour, bool dashed) {
   cairo_save(cr);
   cairo_rectangle(cr, x + width / 2 + 1, y + width / 2 + 1, w - width - 2, h - width - 2);
   if (dashed) {

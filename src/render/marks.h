@@ -2,9 +2,9 @@
 // by the step panel and its key so that the key shows exactly what the grid shows.
 #pragma once
 
-#include <string>
-
 #include <cairo.h>
+
+#include <string>
 
 #include "eisp/render/colour_map.h"
 
@@ -23,13 +23,11 @@ inline constexpr Rgb kNoReward{0.93, 0.93, 0.93};
 enum class TargetState { hidden, identified, serviced };
 
 // A diamond of half-diagonal `half` centred at (cx, cy) with `mark` (a letter) inside.
-void target_diamond(cairo_t* cr, double cx, double cy, double half, TargetState state,
-                    const std::string& mark);
+void target_diamond(cairo_t* cr, double cx, double cy, double half, TargetState state, const std::string& mark);
 void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double width, double head);
 void path_node(cairo_t* cr, double cx, double cy, double radius);
 void robot(cairo_t* cr, double cx, double cy, double radius);
 void blocked_cell(cairo_t* cr, double x, double y, double w, double h);
-void inset_outline(cairo_t* cr, double x, double y, double w, double h, double width, Rgb colour,
-                   bool dashed = false);
+void inset_outline(cairo_t* cr, double x, double y, double w, double h, double width, Rgb colour, bool dashed = false);
 
 }  // namespace eisp::render::marks

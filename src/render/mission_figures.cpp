@@ -16,9 +16,9 @@ namespace eisp::render {
 namespace {
 
 constexpr double kMargin = 24;
-constexpr double kGap = 34;          // between a grid and the colour bar, and between panels
-constexpr double kSheetTitle = 40;   // the summary sheet's heading
-constexpr double kBarTop = 68;       // colour bar starts level with the grid (title + axis band)
+constexpr double kGap = 34;         // between a grid and the colour bar, and between panels
+constexpr double kSheetTitle = 40;  // the summary sheet's heading
+constexpr double kBarTop = 68;      // colour bar starts level with the grid (title + axis band)
 
 int step_index_of(const Trace& trace, int t) {
   for (std::size_t k = 0; k < trace.steps.size(); ++k)
@@ -27,8 +27,8 @@ int step_index_of(const Trace& trace, int t) {
 }
 
 // Colour bar then key to the right of x; returns the width they take.
-double draw_side(cairo_t* cr, const Trace& trace, const RewardColourScale& scale, double x,
-                 double y, double grid_height) {
+double draw_side(cairo_t* cr, const Trace& trace, const RewardColourScale& scale, double x, double y,
+                 double grid_height) {
   draw_colour_bar(cr, scale, x, y, grid_height);
   const double bar = colour_bar_size(grid_height).width;
   draw_legend(cr, trace, x + bar + kGap / 2, y - 18);
@@ -53,8 +53,7 @@ FigureGeometry step_figure_geometry(const Trace& trace) {
   const double grid_h = trace.rows * style.cell;
   const Size key = legend_size(trace);
   FigureGeometry g;
-  g.width = std::ceil(kMargin + panel.width + kGap + colour_bar_size(grid_h).width + kGap / 2 +
-                      key.width + kMargin);
+  g.width = std::ceil(kMargin + panel.width + kGap + colour_bar_size(grid_h).width + kGap / 2 + key.width + kMargin);
   g.height = std::ceil(kMargin + std::max(panel.height, kBarTop - 18 + key.height) + kMargin);
   g.grid_x = kMargin + panel_grid_offset().width;
   g.grid_y = kMargin + panel_grid_offset().height;
@@ -68,13 +67,12 @@ void write_step_figure(const Trace& trace, int k, const std::string& path) {
   const FigureGeometry g = step_figure_geometry(trace);
   Canvas canvas(image_format_of(path), g.width, g.height);
   draw_step_panel(canvas.cr(), trace, k, scale, kMargin, kMargin, style);
-  draw_side(canvas.cr(), trace, scale, kMargin + step_panel_size(trace, style).width + kGap,
-            kMargin + kBarTop, trace.rows * style.cell);
+  draw_side(canvas.cr(), trace, scale, kMargin + step_panel_size(trace, style).width + kGap, kMargin + kBarTop,
+            trace.rows * style.cell);
   canvas.save(path);
 }
 
-void write_summary_sheet(const Trace& trace, const std::vector<int>& steps,
-                         const std::string& path) {
+void write_summary_sheet(const Trace& trace, const std::vector<int>& steps, const std::string& path) {
   if (steps.empty()) throw InputError("steps", "the summary sheet needs at least one step");
   std::vector<int> indices;
   for (int t : steps) indices.push_back(step_index_of(trace, t));
@@ -91,14 +89,12 @@ void write_summary_sheet(const Trace& trace, const std::vector<int>& steps,
   const double side_w = colour_bar_size(grid_h).width + kGap / 2 + key.width;
   const double panels_h = rows * panel.height + (rows - 1) * kGap;
   const double width = kMargin + panels_w + kGap + side_w + kMargin;
-  const double height =
-      kMargin + kSheetTitle + std::max(panels_h, kBarTop - 18 + key.height) + kMargin;
+  const double height = kMargin + kSheetTitle + std::max(panels_h, kBarTop - 18 + key.height) + kMargin;
   Canvas canvas(image_format_of(path), width, height);
   cairo_t* cr = canvas.cr();
-  const std::string heading = "Reward evolution over the mission: " +
-                              std::to_string(trace.rows) + "x" + std::to_string(trace.cols) +
-                              " grid, " + std::to_string(trace.steps.size()) + " arrivals, " +
-                              std::to_string(n) + " shown";
+  const std::string heading = "Reward evolution over the mission: " + std::to_string(trace.rows) + "x" +
+                              std::to_string(trace.cols) + " grid, " + std::to_string(trace.steps.size()) +
+                              " arrivals, " + std::to_string(n) + " shown";
   draw_text(cr, kMargin, kMargin, heading, {18, true, {0.1, 0.1, 0.1}, Align::start, Align::start});
   for (int i = 0; i < n; ++i) {
     const double x = kMargin + (i % per_row) * (panel.width + kGap);

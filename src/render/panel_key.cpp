@@ -17,18 +17,18 @@ constexpr double kKeyWidth = 290;
 
 }  // namespace
 
-Size colour_bar_size(double grid_height) { return {kBarWidth + 86, grid_height}; }
+Size colour_bar_size(double grid_height) {
+  return {kBarWidth + 86, grid_height};
+}
 
-void draw_colour_bar(cairo_t* cr, const RewardColourScale& scale, double x, double y,
-                     double height) {
+void draw_colour_bar(cairo_t* cr, const RewardColourScale& scale, double x, double y, double height) {
   const double vmin = scale.vmin(), vmax = scale.vmax();
   auto at = [&](double v) { return y + (vmax - v) / (vmax - vmin) * height; };
   cairo_pattern_t* gradient = cairo_pattern_create_linear(0, y, 0, y + height);
   const double zero = (vmax - 0) / (vmax - vmin);
   const auto& stops = RewardColourScale::positive_stops();
   for (auto it = stops.rbegin(); it != stops.rend(); ++it)
-    cairo_pattern_add_color_stop_rgb(gradient, zero * (1 - it->at), it->colour.r, it->colour.g,
-                                     it->colour.b);
+    cairo_pattern_add_color_stop_rgb(gradient, zero * (1 - it->at), it->colour.r, it->colour.g, it->colour.b);
   const Rgb n0 = RewardColourScale::negative_near_zero(), n1 = RewardColourScale::negative_at_min();
   cairo_pattern_add_color_stop_rgb(gradient, zero, n0.r, n0.g, n0.b);
   cairo_pattern_add_color_stop_rgb(gradient, 1, n1.r, n1.g, n1.b);
@@ -74,10 +74,9 @@ void draw_legend(cairo_t* cr, const Trace& trace, double x, double y) {
     marks::arrow(cr, cx - icon * 0.6, cy, cx + icon * 0.3, cy, 1.6, 6);
     marks::path_node(cr, cx + icon * 0.55, cy, 3.5);
   });
-  entry("in sensing range (distance \u2264 D = " + std::to_string(trace.D) + ")",
-        [&](double cx, double cy) {
-          marks::inset_outline(cr, cx - icon / 2, cy - icon / 2, icon, icon, 3, marks::kSensing);
-        });
+  entry("in sensing range (distance \u2264 D = " + std::to_string(trace.D) + ")", [&](double cx, double cy) {
+    marks::inset_outline(cr, cx - icon / 2, cy - icon / 2, icon, icon, 3, marks::kSensing);
+  });
   const std::string example = trace.targets.empty() ? "T" : target_mark(trace, trace.targets.begin()->first);
   entry("target, hidden (not yet identified)", [&](double cx, double cy) {
     marks::target_diamond(cr, cx, cy, icon * 0.5, marks::TargetState::hidden, example);
@@ -91,9 +90,8 @@ void draw_legend(cairo_t* cr, const Trace& trace, double x, double y) {
   entry("goal cell", [&](double cx, double cy) {
     marks::inset_outline(cr, cx - icon / 2, cy - icon / 2, icon, icon, 2.5, marks::kGoal, true);
   });
-  entry("blocked cell", [&](double cx, double cy) {
-    marks::blocked_cell(cr, cx - icon / 2, cy - icon / 2, icon, icon);
-  });
+  entry("blocked cell",
+        [&](double cx, double cy) { marks::blocked_cell(cr, cx - icon / 2, cy - icon / 2, icon, icon); });
   entry("visited cell (reward -1)", [&](double cx, double cy) {
     cairo_rectangle(cr, cx - icon / 2, cy - icon / 2, icon, icon);
     set_colour(cr, RewardColourScale::negative_at_min());
@@ -105,11 +103,9 @@ void draw_legend(cairo_t* cr, const Trace& trace, double x, double y) {
   draw_text(cr, x, row, "the robot's knowledge m(x) below (? = unseen)", text);
   row += kRow;
   for (const auto& [name, t] : trace.targets) {
-    entry(name + ": reward " + format_reward(t.reward) + ", service energy " +
-              std::to_string(t.service_energy),
+    entry(name + ": reward " + format_reward(t.reward) + ", service energy " + std::to_string(t.service_energy),
           [&](double cx, double cy) {
-            marks::target_diamond(cr, cx, cy, icon * 0.5, marks::TargetState::identified,
-                                  target_mark(trace, name));
+            marks::target_diamond(cr, cx, cy, icon * 0.5, marks::TargetState::identified, target_mark(trace, name));
           });
   }
 }

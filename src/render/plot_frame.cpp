@@ -26,13 +26,13 @@ std::string log_label(double v) {
 }  // namespace
 
 double PlotFrame::y_at(double v) const {
-  const double t = y_log ? (std::log10(v) - std::log10(y_lo)) / (std::log10(y_hi) - std::log10(y_lo))
-                         : (v - y_lo) / (y_hi - y_lo);
+  const double t =
+      y_log ? (std::log10(v) - std::log10(y_lo)) / (std::log10(y_hi) - std::log10(y_lo)) : (v - y_lo) / (y_hi - y_lo);
   return top + height * (1 - t);
 }
 
-void draw_plot_frame(cairo_t* cr, const PlotFrame& f, const std::string& title,
-                     const std::string& x_title, const std::string& y_title) {
+void draw_plot_frame(cairo_t* cr, const PlotFrame& f, const std::string& title, const std::string& x_title,
+                     const std::string& y_title) {
   draw_text(cr, f.left, 18, title, {16, true, {0.1, 0.1, 0.1}, Align::start, Align::start});
   const std::vector<double> ticks = f.y_log ? decade_ticks(f.y_lo, f.y_hi) : nice_ticks(f.y_lo, f.y_hi, 6);
   const TextStyle label{11, false, {0.2, 0.2, 0.2}, Align::end, Align::centre};

@@ -2,10 +2,10 @@
 // linear or a log axis.
 #pragma once
 
+#include <cairo.h>
+
 #include <string>
 #include <vector>
-
-#include <cairo.h>
 
 namespace eisp::render {
 
@@ -20,8 +20,8 @@ struct PlotFrame {
 };
 
 // Title, axis lines, y ticks with grid lines and the axis titles.
-void draw_plot_frame(cairo_t* cr, const PlotFrame& f, const std::string& title,
-                     const std::string& x_title, const std::string& y_title);
+void draw_plot_frame(cairo_t* cr, const PlotFrame& f, const std::string& title, const std::string& x_title,
+                     const std::string& y_title);
 // A label under the x axis at pixel column x.
 void draw_x_label(cairo_t* cr, const PlotFrame& f, double x, const std::string& label);
 

@@ -11,8 +11,7 @@
 
 namespace eisp::render {
 
-void write_regret_plot(const std::string& path, const std::vector<RegretBar>& bars,
-                       const std::string& title) {
+void write_regret_plot(const std::string& path, const std::vector<RegretBar>& bars, const std::string& title) {
   if (bars.empty()) throw InputError("", "a regret plot needs at least one case");
   PlotFrame f;
   f.width = std::max(420.0, 86.0 * static_cast<double>(bars.size()));

@@ -19,7 +19,9 @@ std::string hex(Rgb c) {
   return buf;
 }
 
-nlohmann::json cell_json(GridCell c) { return nlohmann::json::array({c.row, c.col}); }
+nlohmann::json cell_json(GridCell c) {
+  return nlohmann::json::array({c.row, c.col});
+}
 
 }  // namespace
 
@@ -30,22 +32,19 @@ nlohmann::json replay_page_data(const Trace& trace) {
     stops.push_back(nlohmann::json::array({s.at, hex(s.colour)}));
   nlohmann::json targets = nlohmann::json::object();
   for (const auto& [name, t] : trace.targets)
-    targets[name] = {{"reward", t.reward},
-                     {"service_energy", t.service_energy},
-                     {"mark", target_mark(trace, name)}};
-  nlohmann::json view = {
-      {"rows", trace.rows},
-      {"cols", trace.cols},
-      {"D", trace.D},
-      {"start", cell_json(trace.start)},
-      {"goal", cell_json(trace.goal)},
-      {"targets", targets},
-      {"colour",
-       {{"vmin", scale.vmin()},
-        {"vmax", scale.vmax()},
-        {"positive", stops},
-        {"negative_near_zero", hex(RewardColourScale::negative_near_zero())},
-        {"negative_at_min", hex(RewardColourScale::negative_at_min())}}}};
+    targets[name] = {{"reward", t.reward}, {"service_energy", t.service_energy}, {"mark", target_mark(trace, name)}};
+  nlohmann::json view = {{"rows", trace.rows},
+                         {"cols", trace.cols},
+                         {"D", trace.D},
+                         {"start", cell_json(trace.start)},
+                         {"goal", cell_json(trace.goal)},
+                         {"targets", targets},
+                         {"colour",
+                          {{"vmin", scale.vmin()},
+                           {"vmax", scale.vmax()},
+                           {"positive", stops},
+                           {"negative_near_zero", hex(RewardColourScale::negative_near_zero())},
+                           {"negative_at_min", hex(RewardColourScale::negative_at_min())}}}};
   return {{"view", view}, {"trace", trace.json}};
 }
 

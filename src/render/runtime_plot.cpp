@@ -17,8 +17,7 @@ const Rgb kSeries[] = {{0.12, 0.47, 0.71}, {0.85, 0.37, 0.01}, {0.17, 0.63, 0.17
 
 }  // namespace
 
-void write_runtime_plot(const std::string& path, const std::vector<RuntimeSeries>& series,
-                        const std::string& title) {
+void write_runtime_plot(const std::string& path, const std::vector<RuntimeSeries>& series, const std::string& title) {
   int n_lo = std::numeric_limits<int>::max(), n_hi = std::numeric_limits<int>::min();
   double s_lo = std::numeric_limits<double>::infinity(), s_hi = 0;
   for (const auto& s : series)
@@ -42,8 +41,7 @@ void write_runtime_plot(const std::string& path, const std::vector<RuntimeSeries
   Canvas canvas(image_format_of(path), f.canvas_width(), f.canvas_height());
   cairo_t* cr = canvas.cr();
   draw_plot_frame(cr, f, title, "grid size n (n x n cells)", "runtime (log scale)");
-  for (int n = n_lo; n <= n_hi; ++n)
-    draw_x_label(cr, f, x_at(n), std::to_string(n) + "x" + std::to_string(n));
+  for (int n = n_lo; n <= n_hi; ++n) draw_x_label(cr, f, x_at(n), std::to_string(n) + "x" + std::to_string(n));
   double legend_y = f.top + 12;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const Rgb colour = kSeries[i % std::size(kSeries)];
@@ -55,7 +53,10 @@ void write_runtime_plot(const std::string& path, const std::vector<RuntimeSeries
     cairo_set_line_width(cr, 2);
     for (std::size_t k = 0; k < points.size(); ++k) {
       const double x = x_at(points[k].first), y = f.y_at(points[k].second);
-      if (k == 0) cairo_move_to(cr, x, y); else cairo_line_to(cr, x, y);
+      if (k == 0)
+        cairo_move_to(cr, x, y);
+      else
+        cairo_line_to(cr, x, y);
     }
     cairo_stroke(cr);
     for (const auto& [n, sec] : points) {

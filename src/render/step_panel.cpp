@@ -28,8 +28,7 @@ std::string step_title(const Trace& trace, int k) {
   std::string title = "t = " + std::to_string(s.t);
   if (s.cell == trace.goal && !s.plan) title += "   goal reached";
   if (s.serviced)
-    title += "   serviced " + pretty_symbol(s.serviced->symbol) + " (+" +
-             format_reward(s.serviced->reward) + ")";
+    title += "   serviced " + pretty_symbol(s.serviced->symbol) + " (+" + format_reward(s.serviced->reward) + ")";
   return title;
 }
 
@@ -55,15 +54,15 @@ struct GridGeometry {
   double cy(GridCell c) const { return top(c.row) + cell * 0.6; }
 };
 
-void draw_cell(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& scale,
-               const GridGeometry& g, GridCell c, const PanelStyle& style) {
+void draw_cell(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& scale, const GridGeometry& g,
+               GridCell c, const PanelStyle& style) {
   const double x = g.left(c.col), y = g.top(c.row), s = g.cell;
   if (trace.blocked(c)) {
     marks::blocked_cell(cr, x, y, s, s);
     if (style.show_knowledge)
-      draw_text(cr, x + s / 2, y + s / 2, "blocked",
-                {fitting_size(cr, "blocked", s - 8, s * 0.16), false, {0.92, 0.92, 0.92},
-                 Align::centre, Align::centre});
+      draw_text(
+          cr, x + s / 2, y + s / 2, "blocked",
+          {fitting_size(cr, "blocked", s - 8, s * 0.16), false, {0.92, 0.92, 0.92}, Align::centre, Align::centre});
     return;
   }
   const TraceStep& step = trace.steps[k];
@@ -71,7 +70,7 @@ void draw_cell(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& 
   // The goal step has no rewards; its cells show where the robot went (the visited colour).
   bool visited = false;
   for (int j = 0; j <= k && !visited; ++j) visited = trace.steps[j].cell == c;
-  const Rgb fill = rewards           ? scale.colour((*rewards)[trace.index(c)])
+  const Rgb fill = rewards   ? scale.colour((*rewards)[trace.index(c)])
                    : visited ? RewardColourScale::negative_at_min()
                              : marks::kNoReward;
   cairo_rectangle(cr, x, y, s, s);
@@ -81,8 +80,7 @@ void draw_cell(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& 
   if (style.show_values && rewards) {
     const std::string v = format_reward((*rewards)[trace.index(c)]);
     draw_text(cr, x + s / 2, y + s * 0.36, v,
-              {fitting_size(cr, v, s * 0.62, s * 0.2, true), true, ink, Align::centre,
-               Align::centre});
+              {fitting_size(cr, v, s * 0.62, s * 0.2, true), true, ink, Align::centre, Align::centre});
   }
   if (style.show_knowledge) {
     const auto& m = step.knowledge[trace.index(c)];
@@ -117,8 +115,8 @@ void draw_plan(cairo_t* cr, const std::vector<GridCell>& plan, const GridGeometr
     // Shorten both ends so arrows run between the nodes, not over them.
     const double cut0 = (k == 1 ? 0.2 : 0.09) * s, cut1 = 0.09 * s;
     const double ux = (x1 - x0) / len, uy = (y1 - y0) / len;
-    marks::arrow(cr, x0 + ux * cut0, y0 + uy * cut0, x1 - ux * cut1, y1 - uy * cut1,
-                 std::max(1.2, s * 0.03), std::max(5.0, s * 0.13));
+    marks::arrow(cr, x0 + ux * cut0, y0 + uy * cut0, x1 - ux * cut1, y1 - uy * cut1, std::max(1.2, s * 0.03),
+                 std::max(5.0, s * 0.13));
   }
   for (std::size_t k = 1; k < plan.size(); ++k)
     marks::path_node(cr, g.cx(plan[k]), g.cy(plan[k]), std::max(2.5, s * 0.065));
@@ -144,14 +142,16 @@ RewardColourScale mission_colour_scale(const Trace& trace) {
   return RewardColourScale::for_rewards(all);
 }
 
-Size panel_grid_offset() { return {kAxisBand, kTitleHeight + kAxisBand}; }
+Size panel_grid_offset() {
+  return {kAxisBand, kTitleHeight + kAxisBand};
+}
 
 Size step_panel_size(const Trace& trace, const PanelStyle& style) {
   return {kAxisBand + trace.cols * style.cell, kTitleHeight + kAxisBand + trace.rows * style.cell};
 }
 
-void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& scale,
-                     double x, double y, const PanelStyle& style) {
+void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourScale& scale, double x, double y,
+                     const PanelStyle& style) {
   const TraceStep& step = trace.steps[k];
   const Size size = step_panel_size(trace, style);
   const double title_size = std::min(17.0, size.width / 18);
@@ -161,8 +161,7 @@ void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourS
             {title_size * 0.8, false, {0.25, 0.25, 0.25}, Align::start, Align::start});
 
   const GridGeometry g{x + kAxisBand, y + kTitleHeight + kAxisBand, style.cell};
-  const TextStyle axis{std::min(11.0, style.cell * 0.4), false, {0.4, 0.4, 0.4}, Align::centre,
-                       Align::centre};
+  const TextStyle axis{std::min(11.0, style.cell * 0.4), false, {0.4, 0.4, 0.4}, Align::centre, Align::centre};
   for (int c = 0; c < trace.cols; ++c)
     draw_text(cr, g.left(c) + g.cell / 2, g.y0 - kAxisBand / 2, std::to_string(c), axis);
   for (int r = 0; r < trace.rows; ++r)
@@ -190,21 +189,18 @@ void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourS
   cairo_restore(cr);
 
   const double outline = std::max(2.0, g.cell * 0.05);
-  marks::inset_outline(cr, g.left(trace.goal.col), g.top(trace.goal.row), g.cell, g.cell,
-                       outline, marks::kGoal, true);
+  marks::inset_outline(cr, g.left(trace.goal.col), g.top(trace.goal.row), g.cell, g.cell, outline, marks::kGoal, true);
   for (int r = 0; r < trace.rows; ++r)
     for (int c = 0; c < trace.cols; ++c)
-      if (!trace.blocked({r, c}) &&
-          std::abs(r - step.cell.row) + std::abs(c - step.cell.col) <= trace.D)
+      if (!trace.blocked({r, c}) && std::abs(r - step.cell.row) + std::abs(c - step.cell.col) <= trace.D)
         marks::inset_outline(cr, g.left(c), g.top(r), g.cell, g.cell, outline, marks::kSensing);
 
   draw_corner_labels(cr, trace, g);
   for (int r = 0; r < trace.rows; ++r)
     for (int c = 0; c < trace.cols; ++c)
       if (auto target = trace.target_at({r, c}))
-        marks::target_diamond(cr, g.left(c) + g.cell * 0.83, g.top(r) + g.cell * 0.16,
-                              g.cell * 0.13, target_state(trace, k, {r, c}),
-                              target_mark(trace, *target));
+        marks::target_diamond(cr, g.left(c) + g.cell * 0.83, g.top(r) + g.cell * 0.16, g.cell * 0.13,
+                              target_state(trace, k, {r, c}), target_mark(trace, *target));
   if (step.plan) draw_plan(cr, *step.plan, g);
   marks::robot(cr, g.cx(step.cell), g.cy(step.cell), g.cell * 0.13);
 }

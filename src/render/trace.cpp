@@ -39,8 +39,7 @@ GridCell as_cell(const json& j, const std::string& path, int rows, int cols) {
   if (!j.is_array() || j.size() != 2) throw InputError(path, "expected a cell [row, col]");
   GridCell c{as_int(j[0], path + "[0]"), as_int(j[1], path + "[1]")};
   if (rows > 0 && (c.row < 0 || c.row >= rows || c.col < 0 || c.col >= cols))
-    throw InputError(path, "cell outside the " + std::to_string(rows) + "x" +
-                               std::to_string(cols) + " grid");
+    throw InputError(path, "cell outside the " + std::to_string(rows) + "x" + std::to_string(cols) + " grid");
   return c;
 }
 
@@ -102,8 +101,7 @@ std::optional<Knowledge> read_knowledge(const json& v, const std::string& p, int
   } else if (!s.is_null()) {
     throw InputError(join(p, "symbol"), "expected a string or null");
   }
-  if (!k.symbol && k.level != D + 1)
-    throw InputError(join(p, "symbol"), "only the root (level D+1) has no symbol");
+  if (!k.symbol && k.level != D + 1) throw InputError(join(p, "symbol"), "only the root (level D+1) has no symbol");
   return k;
 }
 
@@ -112,14 +110,12 @@ TraceStep read_step(const json& j, const std::string& p, const Trace& trace) {
   s.t = as_int(field(j, "t", p), join(p, "t"));
   s.cell = as_cell(field(j, "cell", p), join(p, "cell"), trace.rows, trace.cols);
   s.motion_energy_left = as_int(field(j, "motion_energy_left", p), join(p, "motion_energy_left"));
-  s.service_energy_left =
-      as_int(field(j, "service_energy_left", p), join(p, "service_energy_left"));
+  s.service_energy_left = as_int(field(j, "service_energy_left", p), join(p, "service_energy_left"));
   if (const json& sv = field(j, "serviced", p); !sv.is_null()) {
     const std::string sp = join(p, "serviced");
     const json& sym = field(sv, "symbol", sp);
     if (!sym.is_string()) throw InputError(join(sp, "symbol"), "expected a string");
-    s.serviced = ServiceEvent{sym.get<std::string>(),
-                              as_number(field(sv, "reward", sp), join(sp, "reward"))};
+    s.serviced = ServiceEvent{sym.get<std::string>(), as_number(field(sv, "reward", sp), join(sp, "reward"))};
   }
   s.knowledge.resize(trace.rows * trace.cols);
   for_grid(field(j, "knowledge", p), join(p, "knowledge"), trace.rows, trace.cols,
@@ -130,24 +126,21 @@ TraceStep read_step(const json& j, const std::string& p, const Trace& trace) {
            });
   if (const json& rw = field(j, "rewards", p); !rw.is_null()) {
     std::vector<double> values(trace.rows * trace.cols, std::numeric_limits<double>::quiet_NaN());
-    for_grid(rw, join(p, "rewards"), trace.rows, trace.cols,
-             [&](const json& v, const std::string& cp, int i) {
-               if (!v.is_null()) values[i] = as_number(v, cp);
-             });
+    for_grid(rw, join(p, "rewards"), trace.rows, trace.cols, [&](const json& v, const std::string& cp, int i) {
+      if (!v.is_null()) values[i] = as_number(v, cp);
+    });
     s.rewards = std::move(values);
   }
   if (const json& pl = field(j, "plan", p); !pl.is_null()) {
     if (!pl.is_array() || pl.empty()) throw InputError(join(p, "plan"), "expected a list of cells");
     std::vector<GridCell> plan;
     for (std::size_t k = 0; k < pl.size(); ++k)
-      plan.push_back(as_cell(pl[k], join(p, "plan") + "[" + std::to_string(k) + "]", trace.rows,
-                             trace.cols));
+      plan.push_back(as_cell(pl[k], join(p, "plan") + "[" + std::to_string(k) + "]", trace.rows, trace.cols));
     s.plan = std::move(plan);
   }
   if (auto it = j.find("objective"); it != j.end() && !it->is_null())
     s.objective = as_number(*it, join(p, "objective"));
-  if (auto it = j.find("bound"); it != j.end() && !it->is_null())
-    s.bound = as_number(*it, join(p, "bound"));
+  if (auto it = j.find("bound"); it != j.end() && !it->is_null()) s.bound = as_number(*it, join(p, "bound"));
   return s;
 }
 
@@ -186,10 +179,8 @@ Trace parse_trace(const json& j) {
     trace.steps.push_back(read_step(steps[k], "steps[" + std::to_string(k) + "]", trace));
   // start and goal are extra keys; a trace without them still says where the robot began and
   // where it ended.
-  trace.start = j.contains("start") ? as_cell(j["start"], "start", trace.rows, trace.cols)
-                                    : trace.steps.front().cell;
-  trace.goal = j.contains("goal") ? as_cell(j["goal"], "goal", trace.rows, trace.cols)
-                                  : trace.steps.back().cell;
+  trace.start = j.contains("start") ? as_cell(j["start"], "start", trace.rows, trace.cols) : trace.steps.front().cell;
+  trace.goal = j.contains("goal") ? as_cell(j["goal"], "goal", trace.rows, trace.cols) : trace.steps.back().cell;
   field(j, "allocation", "");
   field(j, "result", "");
   trace.json = j;

@@ -2,9 +2,9 @@
 // plus the few text and shape helpers every picture uses.
 #pragma once
 
-#include <string>
-
 #include <cairo.h>
+
+#include <string>
 
 #include "eisp/render/colour_map.h"
 
@@ -52,8 +52,7 @@ struct TextStyle {
 double draw_text(cairo_t* cr, double x, double y, const std::string& text, const TextStyle& style);
 double text_width(cairo_t* cr, const std::string& text, double size, bool bold = false);
 // The largest size <= max_size at which text fits in width.
-double fitting_size(cairo_t* cr, const std::string& text, double width, double max_size,
-                    bool bold = false);
+double fitting_size(cairo_t* cr, const std::string& text, double width, double max_size, bool bold = false);
 
 void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0);
 

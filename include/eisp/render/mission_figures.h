@@ -29,8 +29,7 @@ FigureGeometry step_figure_geometry(const Trace& trace);
 // Writes the picture of step index k; the format follows the extension of path.
 void write_step_figure(const Trace& trace, int k, const std::string& path);
 // Writes the steps with the given t side by side, sharing one colour bar and key.
-void write_summary_sheet(const Trace& trace, const std::vector<int>& steps,
-                         const std::string& path);
+void write_summary_sheet(const Trace& trace, const std::vector<int>& steps, const std::string& path);
 // Writes step_NNN.png/.svg for every step and summary.png/.svg into out_dir (created if
 // missing); returns the paths written, in order.
 std::vector<std::string> write_mission_figures(const Trace& trace, const std::string& out_dir,

@@ -2,9 +2,8 @@
 // by step: heat map, plan, robot, energies, serviced targets, and per-cell details on hover.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "eisp/render/trace.h"
 

@@ -11,9 +11,9 @@
 namespace eisp::render {
 
 struct PanelStyle {
-  double cell = 72;             // side of a grid cell, in pixels
-  bool show_values = true;      // the reward printed in each cell
-  bool show_knowledge = true;   // the robot's knowledge m(x) printed under it
+  double cell = 72;            // side of a grid cell, in pixels
+  bool show_values = true;     // the reward printed in each cell
+  bool show_knowledge = true;  // the robot's knowledge m(x) printed under it
 };
 
 struct Size {
@@ -30,12 +30,11 @@ Size step_panel_size(const Trace& trace, const PanelStyle& style);
 // Offset of the grid's top-left corner inside a panel (title and axis numbers come first).
 Size panel_grid_offset();
 // Draws step `step_index` (title, axes and grid) with its top-left corner at (x, y).
-void draw_step_panel(cairo_t* cr, const Trace& trace, int step_index,
-                     const RewardColourScale& scale, double x, double y, const PanelStyle& style);
+void draw_step_panel(cairo_t* cr, const Trace& trace, int step_index, const RewardColourScale& scale, double x,
+                     double y, const PanelStyle& style);
 
 Size colour_bar_size(double grid_height);
-void draw_colour_bar(cairo_t* cr, const RewardColourScale& scale, double x, double y,
-                     double grid_height);
+void draw_colour_bar(cairo_t* cr, const RewardColourScale& scale, double x, double y, double grid_height);
 
 Size legend_size(const Trace& trace);
 void draw_legend(cairo_t* cr, const Trace& trace, double x, double y);

@@ -1,0 +1,74 @@
+// Exact depth-first branch and bound over plans of the sub-DAG: the default backend.
+// Exact incremental coverage per move, and an additive bound solved once per step by a DP; for
+// hard steps a Lagrangian version of that bound and a beam search for the incumbent.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "eisp/planning/coverage.h"
+#include "eisp/planning/planner.h"
+#include "eisp/planning/planners/bnb_seen_table.h"
+
+namespace eisp {
+
+class BnbPlanner final : public Planner {
+ public:
+  // How a step's search is staged. The defaults are measured (docs/benchmarks.md); tests set
+  // both warmup values to 0 to run the Lagrangian stage on small instances.
+  struct Settings {
+    // Search nodes of the first, plain search: max(warmup_nodes, warmup_per_edge x the edges
+    // of the DAG from the source), about what the Lagrangian stage costs. A step it does not
+    // prove gets the Lagrangian bound and the beam search, then the search again.
+    std::int64_t warmup_nodes = 1000;
+    double warmup_per_edge = 2.0;
+    int tighten_iterations = 100;  // DP solves of the subgradient descent, at most
+    int beam_width = 64;           // partial plans kept per depth by the beam search
+  };
+  BnbPlanner() = default;
+  explicit BnbPlanner(Settings settings) : settings_(settings) {}
+
+  std::string_view name() const override { return "bnb"; }
+  // Honours the time and node limits; the result's bound is proven (>= objective) whatever the
+  // status. The warm start, when it is a valid plan, is the first incumbent.
+  PlanResult solve(const PlanRequest& request) override;
+
+  // The tables below are kept between steps so that a mission's solves reuse their memory.
+  struct Tables {
+    int D = 0;
+    int cols = 0;
+    Coverage coverage;                 // the terms seen from each cell (cell, distance, weight)
+    std::vector<double> weight;        // [c * (D + 1) + d] = lambda^d R(c)
+    std::vector<std::int32_t> count;   // [c * (D + 1) + d] = path cells at distance d of c
+    std::vector<std::int8_t> nearest;  // per cell: least d with count > 0, D + 1 if none
+    std::vector<double> current;       // per cell: weight at distance nearest (0 if none)
+    // Lagrangian relaxation of "each level (c, d) adds to J once": nu(c, d) in [0, Delta(c, d)]
+    // is paid up front for every level not yet reached and taken off each credit of it.
+    std::vector<double> delta;               // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
+    std::vector<std::int32_t> credit_first;  // per move (z * 4 + m) * 5 + s: offsets into credit_level
+    std::vector<std::int32_t> credit_level;  // levels c * (D + 1) + d the move credits (bnb_bound.cpp)
+    std::vector<double> nu;                  // [c * (D + 1) + d]
+    std::vector<double> nu_prefix;           // [c * (D + 2) + k] = sum of nu(c, d) over d < k
+    std::vector<double> move_gain;           // [z * 20 + m * 5 + s]: a move's credits less their nu
+    std::vector<double> to_go;               // [node * 5 + s]: DP bound on the gain still to come
+    // The few high-reward cells: their Lagrange shares and capacity count only while they are
+    // still within reach (the others' are kept as running sums by the search).
+    std::vector<std::int32_t> high_index;  // per cell: index in high_cells, or -1 (DP cells)
+    std::vector<std::int32_t> high_cells;
+    std::vector<std::int32_t> high_need;  // [(x * high_cells + h) * (D + 1) + d]: energy needed
+                                          // from x to see high cell h within distance d
+    std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
+    // Finished search states (cell, set of plan cells) with their energy: a state reached again
+    // with no more energy cannot do better (its completions are the finished one's).
+    BnbSeenTable seen;
+    std::vector<std::uint64_t> path_set;  // bitset of the cells on the current path
+    std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
+    std::vector<std::int32_t> visits;     // per cell: times on the current path
+  };
+
+ private:
+  Settings settings_;
+  Tables tables_;
+};
+
+}  // namespace eisp

@@ -1,0 +1,48 @@
+#include "eisp/planning/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace eisp {
+
+Coverage::Coverage(const Grid& grid, std::span<const double> rewards, int D, double lambda) {
+  std::vector<double> discount(D + 1);
+  for (int d = 0; d <= D; ++d) discount[d] = std::pow(lambda, d);
+  first_.reserve(grid.size() + 1);
+  for (CellId v = 0; v < grid.size(); ++v) {
+    if (grid.free(v)) {
+      const Cell at = grid.cell(v);
+      for (int r = std::max(0, at.row - D); r <= std::min(grid.rows() - 1, at.row + D); ++r) {
+        const int span = D - std::abs(r - at.row);
+        for (int c = std::max(0, at.col - span); c <= std::min(grid.cols() - 1, at.col + span); ++c) {
+          const CellId x = grid.id(r, c);
+          if (grid.blocked(x) || !(rewards[x] > 0)) continue;
+          const int d = std::abs(r - at.row) + std::abs(c - at.col);
+          terms_.push_back({x, d, discount[d] * rewards[x]});
+        }
+      }
+    }
+    first_.push_back(static_cast<int>(terms_.size()));
+  }
+}
+
+double Coverage::objective(std::span<const CellId> visited) const {
+  std::vector<double> best(cells(), 0.0);
+  for (CellId v : visited)
+    for (const auto& t : seen_from(v)) best[t.cell] = std::max(best[t.cell], t.weight);
+  double J = 0;
+  for (double b : best) J += b;
+  return J;
+}
+
+double Coverage::trivial_bound() const {
+  std::vector<double> best(cells(), 0.0);
+  for (CellId v = 0; v < cells(); ++v)
+    for (const auto& t : seen_from(v)) best[t.cell] = std::max(best[t.cell], t.weight);
+  double sum = 0;
+  for (double b : best) sum += b;
+  return sum;
+}
+
+}  // namespace eisp

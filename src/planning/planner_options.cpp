@@ -1,0 +1,63 @@
+#include "eisp/planning/planner_options.h"
+
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "eisp/input_error.h"
+
+namespace eisp {
+
+namespace {
+
+const std::array<NumericOption, 6> kOptions = {{
+    {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
+     false},
+    {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
+     &PlannerOptions::exploration_reward, 0.0, false, 1e12, true, false},
+    {"seed", "seed of the energy-split draw (Alg. 2)", &PlannerOptions::seed, 0.0, true, 9007199254740991.0, true,
+     true},
+    // p >= 0.01 bounds the work of Alg. 2's redraws (about 1/p per geometric draw).
+    {"geometric_p", "parameter p of the Geometric(p) draws of the energy split", &PlannerOptions::geometric_p, 0.01,
+     true, 1.0, true, false},
+    {"time_limit_s", "wall-clock limit of one planning step, seconds", &PlannerOptions::time_limit_s, 0.0, false, 1e6,
+     true, false},
+    {"node_limit", "search-node limit of one planning step (bnb)", &PlannerOptions::node_limit, 1.0, true, 1e15, true,
+     true},
+}};
+
+std::string number(double v) {
+  if (std::isinf(v)) return "inf";
+  if (v == std::floor(v) && std::abs(v) < 1e17) return std::to_string(static_cast<long long>(v));
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+std::span<const NumericOption> numeric_options() {
+  return kOptions;
+}
+
+std::string option_range(const NumericOption& o) {
+  return std::string(o.min_inclusive ? "[" : "(") + number(o.min) + ", " + number(o.max) +
+         (o.max_inclusive ? "]" : ")");
+}
+
+void check_option(const NumericOption& o, double value, const std::string& path) {
+  const bool below = o.min_inclusive ? value < o.min : value <= o.min;
+  const bool above = o.max_inclusive ? value > o.max : value >= o.max;
+  if (std::isnan(value) || below || above) throw InputError(path, number(value) + " is outside " + option_range(o));
+  if (o.whole_number && value != std::floor(value))
+    throw InputError(path, "must be a whole number, got " + number(value));
+}
+
+std::string option_flag(const NumericOption& o) {
+  std::string flag = "--";
+  for (const char* c = o.key; *c; ++c) flag += (*c == '_') ? '-' : *c;
+  return flag;
+}
+
+}  // namespace eisp

@@ -1,0 +1,327 @@
+// The bound tables of the bnb planner: see bnb_bound.h.
+#include "eisp/planning/planners/bnb_bound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace eisp::bnb_bound {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr int kRowStep[4] = {-1, 0, 1, 0};
+constexpr int kColStep[4] = {0, 1, 0, -1};
+
+void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
+  const Grid& grid = *request.grid;
+  const int D = request.D;
+  t.D = D;
+  t.cols = grid.cols();
+  t.coverage = Coverage(grid, request.rewards, D, request.lambda);
+  t.weight.assign(static_cast<std::size_t>(grid.size()) * (D + 1), 0.0);
+  for (CellId c = 0; c < grid.size(); ++c) {
+    const double R = request.rewards[c];
+    if (grid.blocked(c) || !(R > 0)) continue;
+    for (int d = 0; d <= D; ++d) t.weight[static_cast<std::size_t>(c) * (D + 1) + d] = std::pow(request.lambda, d) * R;
+  }
+  t.count.assign(t.weight.size(), 0);
+  t.nearest.assign(static_cast<std::size_t>(grid.size()), static_cast<std::int8_t>(D + 1));
+  t.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
+}
+
+// Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
+// one; all cells with R > 0 when there are at most kMaxHigh of them and they are a small part of
+// the grid, e.g. when unobserved cells are worth 0): the DP could collect them again after every loop, so their
+// multipliers start at 1 (the bound then counts their capacity, not their credits), and the search counts their shares
+// only while a cell within D of them is still reachable with the energy left (high_need).
+void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
+  constexpr std::size_t kMaxHigh = 48;
+  const Grid& grid = *request.grid;
+  const ProductDag& dag = *request.dag;
+  const int D = t.D, cells = grid.size();
+  std::vector<double> positive;
+  for (CellId c = 0; c < cells; ++c)
+    if (grid.free(c) && request.rewards[c] > 0) positive.push_back(request.rewards[c]);
+  std::sort(positive.begin(), positive.end());
+  double mode = 0;
+  for (std::size_t i = 0, run = 0, best_run = 0; i < positive.size(); ++i) {
+    run = (i > 0 && positive[i] == positive[i - 1]) ? run + 1 : 1;
+    if (run > best_run) best_run = run, mode = positive[i];
+  }
+  // Few rewarding cells on a large grid (unobserved cells worth 0): all of them. On a small grid
+  // where most cells reward, the DP stays cheaper (measured: 4x slower Table II steps otherwise).
+  const bool few = positive.size() <= kMaxHigh && 4 * positive.size() <= static_cast<std::size_t>(grid.free_count());
+  t.high_cells.clear();
+  for (CellId c = 0; c < cells; ++c)
+    if (grid.free(c) && request.rewards[c] > 0 && (few || request.rewards[c] > 1.5 * mode)) t.high_cells.push_back(c);
+  if (t.high_cells.size() > kMaxHigh) {
+    std::nth_element(t.high_cells.begin(), t.high_cells.begin() + kMaxHigh, t.high_cells.end(),
+                     [&](CellId a, CellId b) { return request.rewards[a] > request.rewards[b]; });
+    t.high_cells.resize(kMaxHigh);
+  }
+  t.high_index.assign(static_cast<std::size_t>(cells), -1);
+  for (std::size_t h = 0; h < t.high_cells.size(); ++h) t.high_index[t.high_cells[h]] = static_cast<int>(h);
+  t.near_high.assign(static_cast<std::size_t>(cells), 0);
+  for (CellId v = 0; v < cells; ++v)
+    for (const CoverageTerm& term : t.coverage.seen_from(v))
+      if (t.high_index[term.cell] >= 0) t.near_high[v] = 1;
+  // need[h][x][d] = min over y within d of c_h of |x - y|_1 + energy_to_goal(y): a lower bound
+  // on the energy a plan from x needs to see c_h from distance d (moves cost >= 1).
+  const auto& to_goal = dag.energy_to_goal();
+  constexpr int kFar = 1 << 29;
+  t.high_need.assign(t.high_cells.size() * static_cast<std::size_t>(cells) * (D + 1), kFar);
+  for (std::size_t h = 0; h < t.high_cells.size(); ++h) {
+    const CellId c = t.high_cells[h];
+    for (CellId y = 0; y < cells; ++y) {
+      const int d = grid.manhattan(c, y);
+      if (d > D || grid.blocked(y) || to_goal[y] < 0) continue;
+      for (CellId x = 0; x < cells; ++x) {
+        std::int32_t* need = &t.high_need[(x * t.high_cells.size() + h) * (D + 1)];
+        const int e = grid.manhattan(x, y) + to_goal[y];
+        for (int k = d; k <= D; ++k) need[k] = std::min(need[k], e);
+      }
+    }
+  }
+}
+
+// The cells a move credits. For a move into z in direction m from y, y entered in direction s
+// from p (kNoSlot: no p), the gain measured against the last two cells (docs/benchmarks.md, "How bnb gets there"),
+// sum over c seen from z of max(0, w(c,z) - max(w(c,y), w(c,p))), is on the grid exactly
+// sum of Delta(c, d) over the cells c at distance d of z with |c - y| = d + 1 and |c - p| = d + 2
+// (distances change by one per move and weights fall with distance): the move *credits* level
+// d of c. Every level a path reaches (its least distance to c, and the levels between it and
+// its first view) is credited at least once, at the move that first reaches it, so the credits
+// bound J; loops credit a level again.
+template <class F>
+void for_each_credit(const Grid& grid, const BnbPlanner::Tables& t, CellId z, int m, int s, F&& f) {
+  const Cell zc = grid.cell(z);
+  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
+  const bool has_p = s != kNoSlot;
+  const int pr = has_p ? yr - kRowStep[s] : 0, pcol = has_p ? ycol - kColStep[s] : 0;
+  for (const CoverageTerm& term : t.coverage.seen_from(z)) {
+    const CellId c = term.cell;
+    const Cell cc = grid.cell(c);
+    const int d = term.distance;
+    if (std::abs(cc.row - yr) + std::abs(cc.col - ycol) != d + 1) continue;
+    if (has_p && std::abs(cc.row - pr) + std::abs(cc.col - pcol) != d + 2) continue;
+    f(c, d);
+  }
+}
+
+// Whether the move (z, m, s) exists on this grid: y = z - step(m) and p = y - step(s) are free.
+bool move_exists(const Grid& grid, CellId z, int m, int s) {
+  const Cell zc = grid.cell(z);
+  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
+  if (!grid.inside(yr, ycol) || grid.blocked(grid.id(yr, ycol))) return false;
+  if (s == kNoSlot) return true;
+  const int pr = yr - kRowStep[s], pcol = ycol - kColStep[s];
+  return grid.inside(pr, pcol) && grid.free(grid.id(pr, pcol));
+}
+
+// Delta(c, d) = w(c, d) - w(c, d + 1): what reaching level d of c adds to J.
+double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
+  const std::size_t base = static_cast<std::size_t>(c) * (t.D + 1);
+  return t.weight[base + d] - (d < t.D ? t.weight[base + d + 1] : 0.0);
+}
+
+// The levels each move credits, as indices c * (D + 1) + d, once per step, and the moves' gains
+// at the current multipliers (build_move_gains, fused).
+void build_credits(const Grid& grid, BnbPlanner::Tables& t) {
+  t.delta.resize(t.weight.size());
+  for (CellId c = 0; c < grid.size(); ++c)
+    for (int d = 0; d <= t.D; ++d) t.delta[static_cast<std::size_t>(c) * (t.D + 1) + d] = level_delta(t, c, d);
+  t.credit_first.assign(1, 0);
+  t.credit_level.clear();
+  t.move_gain.assign(static_cast<std::size_t>(grid.size()) * 4 * kSlots, 0.0);
+  for (CellId z = 0; z < grid.size(); ++z) {
+    for (int m = 0; m < 4; ++m) {
+      for (int s = 0; s < kSlots; ++s) {
+        double gain = 0;
+        if (grid.free(z) && move_exists(grid, z, m, s))
+          for_each_credit(grid, t, z, m, s, [&](CellId c, int d) {
+            const auto level = static_cast<std::int32_t>(c * (t.D + 1) + d);
+            t.credit_level.push_back(level);
+            gain += t.delta[level] - t.nu[level];
+          });
+        t.move_gain[t.credit_first.size() - 1] = gain;
+        t.credit_first.push_back(static_cast<std::int32_t>(t.credit_level.size()));
+      }
+    }
+  }
+}
+
+// move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
+void build_move_gains(BnbPlanner::Tables& t) {
+  const std::size_t moves = t.credit_first.size() - 1;
+  t.move_gain.resize(moves);
+  for (std::size_t i = 0; i < moves; ++i) {
+    double gain = 0;
+    for (std::int32_t k = t.credit_first[i]; k < t.credit_first[i + 1]; ++k)
+      gain += t.delta[t.credit_level[k]] - t.nu[t.credit_level[k]];
+    t.move_gain[i] = gain;
+  }
+}
+
+// Backward DP over (node, direction into its cell): the best sum of move gains to a goal node.
+// Indices increase along edges, so one sweep from the last node down to the source suffices.
+void build_to_go(const PlanRequest& request, BnbPlanner::Tables& t) {
+  const ProductDag& dag = *request.dag;
+  t.to_go.resize(static_cast<std::size_t>(dag.node_count()) * kSlots);
+  for (ProductNode v = dag.node_count() - 1; v >= request.source; --v) {
+    double* out = &t.to_go[static_cast<std::size_t>(v) * kSlots];
+    std::fill(out, out + kSlots, 0.0);
+    if (dag.is_goal(v)) continue;
+    std::fill(out, out + kSlots, kNegInf);
+    const CellId y = dag.cell(v);
+    for (ProductNode w : dag.successors(v)) {
+      const CellId z = dag.cell(w);
+      const int m = move_direction(y, z, t.cols);
+      const double rest = t.to_go[static_cast<std::size_t>(w) * kSlots + m];
+      const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots];
+      for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest);
+    }
+  }
+}
+
+// nu_prefix[c][k] = sum of nu(c, l) over l < k: the Lagrange share of the levels of c a state
+// whose nearest distance to c is k has not reached.
+void build_prefix(BnbPlanner::Tables& t) {
+  const int D = t.D, cells = static_cast<int>(t.nearest.size());
+  t.nu_prefix.assign(static_cast<std::size_t>(cells) * (D + 2), 0.0);
+  for (CellId c = 0; c < cells; ++c)
+    for (int l = 0; l <= D; ++l)
+      t.nu_prefix[static_cast<std::size_t>(c) * (D + 2) + l + 1] =
+          t.nu_prefix[static_cast<std::size_t>(c) * (D + 2) + l] + t.nu[static_cast<std::size_t>(c) * (D + 1) + l];
+}
+
+// Least distance of each cell to the source's cell (D + 1 beyond D): the levels the root has.
+std::vector<std::int8_t> root_nearest(const PlanRequest& request, const BnbPlanner::Tables& t) {
+  std::vector<std::int8_t> nearest(t.nearest.size(), static_cast<std::int8_t>(t.D + 1));
+  const CellId r = request.dag->cell(request.source);
+  for (const CoverageTerm& term : t.coverage.seen_from(r)) nearest[term.cell] = static_cast<std::int8_t>(term.distance);
+  return nearest;
+}
+
+// The DP's best plan from the source (following to_go) into `plan`, and how often it credits
+// each level into `credits`.
+void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::vector<ProductNode>& plan,
+                  std::vector<std::int32_t>& credits) {
+  const ProductDag& dag = *request.dag;
+  std::fill(credits.begin(), credits.end(), 0);
+  plan.assign(1, request.source);
+  ProductNode v = request.source;
+  int slot = kNoSlot;
+  while (!dag.is_goal(v)) {
+    ProductNode next = kNoNode;
+    int next_slot = kNoSlot;
+    double best = kNegInf;
+    for (ProductNode w : dag.successors(v)) {
+      const int m = move_direction(dag.cell(v), dag.cell(w), t.cols);
+      const double got = t.move_gain[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * kSlots + slot] +
+                         t.to_go[static_cast<std::size_t>(w) * kSlots + m];
+      if (got > best) best = got, next = w, next_slot = m;
+    }
+    const std::size_t move = (static_cast<std::size_t>(dag.cell(next)) * 4 + next_slot) * kSlots + slot;
+    for (std::int32_t k = t.credit_first[move]; k < t.credit_first[move + 1]; ++k) ++credits[t.credit_level[k]];
+    v = next, slot = next_slot;
+    plan.push_back(v);
+  }
+}
+
+// root_bound with the root's nearest distances given (tighten evaluates it once per DP solve).
+double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const std::vector<std::int8_t>& nearest) {
+  double M = 0;
+  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
+    M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
+  return M + t.to_go[static_cast<std::size_t>(request.source) * kSlots + kNoSlot];
+}
+
+}  // namespace
+
+void rebuild(const PlanRequest& request, BnbPlanner::Tables& t) {
+  build_prefix(t);
+  build_move_gains(t);
+  build_to_go(request, t);
+}
+
+void build(const PlanRequest& request, BnbPlanner::Tables& t) {
+  build_terms(request, t);
+  build_high(request, t);
+  // Levels the root has already reached are never reached again: their credits are pure
+  // overcount, so their multiplier is 1 (nu = Delta) from the start. So are the high cells'
+  // (build_high); the others start at 0.
+  const auto nearest = root_nearest(request, t);
+  t.nu.assign(t.weight.size(), 0.0);
+  for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
+    for (int l = t.high_index[c] >= 0 ? 0 : nearest[c]; l <= t.D; ++l)
+      t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = level_delta(t, c, l);
+  build_credits(*request.grid, t);
+  build_prefix(t);
+  build_to_go(request, t);
+}
+
+double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
+  return root_bound(request, t, root_nearest(request, t));
+}
+
+// Subgradient descent on the multipliers: Polyak steps theta (L - target) / |g|^2, theta halved
+// after kStall iterations without improvement. The subgradient of root_bound in nu(c, d) is
+// 1 - (times the DP's best plan credits level d of c), over the levels the root has not reached.
+double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
+               std::chrono::steady_clock::time_point deadline,
+               const std::function<double(std::span<const ProductNode>)>& on_plan) {
+  // Measured on the 10x10..20x20 first steps at spare energy 16..30: a large first step
+  // (the target is the incumbent's, often well below the optimum) and patience of 5.
+  constexpr double kFirstTheta = 4.0;
+  constexpr int kStall = 5;
+  constexpr double kMinTheta = 1e-4;
+  constexpr double kClose = 1e-4;  // stop when the bound is this close to the target (relative)
+  const auto nearest = root_nearest(request, t);
+  const int D = t.D, cells = static_cast<int>(nearest.size());
+  std::vector<double> best_nu = t.nu;
+  double best = root_bound(request, t, nearest);
+  double theta = kFirstTheta;
+  int stall = 0;
+  std::vector<std::int32_t> credits(t.nu.size(), 0);
+  std::vector<ProductNode> plan;
+  for (int it = 0; it < iterations && std::chrono::steady_clock::now() < deadline; ++it) {
+    const double L = root_bound(request, t, nearest);
+    if (L < best - 1e-12) {
+      best = L;
+      best_nu = t.nu;
+      stall = 0;
+    } else if (it > 0 && ++stall >= kStall) {
+      theta /= 2;
+      stall = 0;
+    }
+    best_dp_plan(request, t, plan, credits);
+    target = std::max(target, on_plan(plan));
+    if (L - target <= kClose * std::max(1.0, std::abs(target)) || theta < kMinTheta) break;
+    double norm = 0;
+    for (CellId c = 0; c < cells; ++c) {
+      for (int d = 0; d < nearest[c]; ++d) {
+        const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
+        const double g = 1.0 - credits[i];
+        if ((g > 0 && t.nu[i] > 0) || (g < 0 && t.nu[i] < t.delta[i])) norm += g * g;
+      }
+    }
+    if (norm == 0) break;  // no multiplier can move
+    const double step = theta * (L - target) / norm;
+    for (CellId c = 0; c < cells; ++c) {
+      for (int d = 0; d < nearest[c]; ++d) {
+        const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
+        t.nu[i] = std::clamp(t.nu[i] - step * (1.0 - credits[i]), 0.0, t.delta[i]);
+      }
+    }
+    rebuild(request, t);
+  }
+  if (t.nu != best_nu) {
+    t.nu = std::move(best_nu);
+    rebuild(request, t);
+  }
+  return best;
+}
+
+}  // namespace eisp::bnb_bound
