@@ -1,5 +1,5 @@
 # The eisp library. The folders follow the data path: model (what the world is made of) ->
-# world (truth, rules, the online loop) -> planning (the paper's machinery) -> planners (its
+# world (truth, rules, the online loop) <-> policies (who decides) -> planning (the paper's machinery) -> planners (its
 # backends), with evaluation and io on top. render/ is a library of its own.
 add_library(eisp
   rng.cpp
@@ -8,6 +8,7 @@ add_library(eisp
   model/scenario.cpp
   model/environment.cpp
   model/tracking_model.cpp
+  model/observation.cpp
   planning/planner_options.cpp
   planning/energy_split.cpp
   planning/product_dag.cpp
@@ -19,7 +20,13 @@ add_library(eisp
   planning/planners/bnb_planner.cpp
   planning/planners/bnb_bound.cpp
   planning/planners/bnb_runtime_instances.cpp
+  world/world.cpp
+  world/sensor.cpp
   world/mission.cpp
+  policies/policy_registry.cpp
+  policies/eisp_policy.cpp
+  policies/eisp_adaptive_policy.cpp
+  policies/greedy_policy.cpp
   io/scenario_io.cpp
   io/trace_io.cpp
   io/atomic_file.cpp

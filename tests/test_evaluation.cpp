@@ -44,7 +44,7 @@ EvaluationConfig small_config(int jobs) {
 }
 
 Evaluation as_evaluation(const EvaluationConfig& config, std::vector<ScenarioRow> rows) {
-  return {config.cases, config.scenarios, config.seed, "bnb", std::move(rows)};
+  return {config.cases, config.scenarios, config.seed, "bnb", config.policies, std::move(rows)};
 }
 
 TEST(Evaluation, FullInformationNeverLosesToEisp) {
@@ -54,13 +54,13 @@ TEST(Evaluation, FullInformationNeverLosesToEisp) {
     const GeneratorCase c = i % 2 ? GeneratorCase{4, 4, 15, 3} : GeneratorCase{5, 5, 17, 4};
     Scenario s = generate_scenario(c, 500 + static_cast<std::uint64_t>(i));
     if (i % 4 >= 2) s.planner.service_energy = s.energy - EnergySplit::compute(s).E_goal;
-    const ScenarioRow row = evaluate_scenario(s, 0, i, 0);
+    const ScenarioRow row = evaluate_scenario(s, 0, i, 0).at(0);
     EXPECT_GE(row.regret(), -1e-9) << "scenario " << i;
-    EXPECT_TRUE(row.eisp_simulated);
-    EXPECT_TRUE(row.eisp_reached_goal);
-    EXPECT_LE(row.eisp_energy_used, s.energy);
+    EXPECT_TRUE(row.simulated);
+    EXPECT_TRUE(row.reached_goal);
+    EXPECT_LE(row.energy_used, s.energy);
     EXPECT_LE(row.fi_energy_used, s.energy);
-    eisp_serviced += row.eisp_serviced;
+    eisp_serviced += row.serviced;
   }
   EXPECT_GT(eisp_serviced, 10);  // the check is not vacuous
 }
@@ -69,12 +69,12 @@ TEST(Evaluation, SkippingUnserviceableMissionsChangesNoReward) {
   int skipped = 0;
   for (int i = 0; i < 20; ++i) {
     const Scenario s = generate_scenario({4, 4, 15, 3}, 900 + static_cast<std::uint64_t>(i));
-    const ScenarioRow full = evaluate_scenario(s, 0, i, 0, true);
-    const ScenarioRow quick = evaluate_scenario(s, 0, i, 0, false);
-    EXPECT_EQ(full.eisp_reward, quick.eisp_reward);
-    EXPECT_EQ(full.eisp_serviced, quick.eisp_serviced);
+    const ScenarioRow full = evaluate_scenario(s, 0, i, 0, {"eisp"}, true).at(0);
+    const ScenarioRow quick = evaluate_scenario(s, 0, i, 0, {"eisp"}, false).at(0);
+    EXPECT_EQ(full.reward, quick.reward);
+    EXPECT_EQ(full.serviced, quick.serviced);
     EXPECT_EQ(full.fi_reward, quick.fi_reward);
-    skipped += quick.eisp_simulated ? 0 : 1;
+    skipped += quick.simulated ? 0 : 1;
   }
   EXPECT_GT(skipped, 0);
 }
@@ -91,7 +91,7 @@ TEST(Evaluation, SameResultsWhateverTheThreadCount) {
     // Any row re-runs alone from its seed and a scenario file.
     const Scenario file =
         scenario_from_json(scenario_to_json(generate_scenario(small_cases()[i / 4].grid, one[i].seed)));
-    EXPECT_EQ(evaluate_scenario(file, one[i].case_index, one[i].index, one[i].seed, false), one[i]);
+    EXPECT_EQ(evaluate_scenario(file, one[i].case_index, one[i].index, one[i].seed, {"eisp"}, false).at(0), one[i]);
     EXPECT_EQ(one[i].case_index, static_cast<int>(i / 4));
     EXPECT_EQ(one[i].index, static_cast<int>(i % 4));
     EXPECT_EQ(one[i].seed, scenario_seed(77, one[i].case_index, one[i].index));
@@ -162,30 +162,33 @@ TEST(Evaluation, CaseFiles) {
 }
 
 TEST(Evaluation, SummaryStatistics) {
-  Evaluation ev{small_cases(), 3, 1, "bnb", {}};
+  Evaluation ev{small_cases(), 3, 1, "bnb", {"eisp"}, {}};
   for (int i = 0; i < 3; ++i) {
     ScenarioRow r;
     r.case_index = 0;
     r.index = i;
     r.fi_serviced = 2;
     r.fi_reward = 16;
-    r.eisp_serviced = i;
-    r.eisp_reward = 6.0 * i;  // regrets 16, 10, 4
+    r.serviced = i;
+    r.reward = 6.0 * i;  // regrets 16, 10, 4
     ev.rows.push_back(r);
   }
-  const auto s = summarise(ev);
+  const auto all = summarise(ev);
+  ASSERT_EQ(all.size(), small_cases().size());
+  ASSERT_EQ(all[0].size(), 1u);
+  const CaseSummary s[2] = {all[0][0], all[1][0]};
   EXPECT_EQ(s[0].scenarios, 3);
   EXPECT_DOUBLE_EQ(s[0].regret, 10);
   EXPECT_DOUBLE_EQ(s[0].regret_std, 6);  // sample std of 16, 10, 4
   EXPECT_DOUBLE_EQ(s[0].regret_min, 4);
   EXPECT_DOUBLE_EQ(s[0].regret_max, 16);
-  EXPECT_DOUBLE_EQ(s[0].nii_serviced, 1);
+  EXPECT_DOUBLE_EQ(s[0].serviced, 1);
   EXPECT_EQ(s[1].scenarios, 0);
   const std::string table = markdown_table(ev);
-  EXPECT_NE(table.find("| a | 4 x 4 | 15 | 3 | 3 | 2.0 | 1.0 | 10.0 | 6.0 | 4 | 16 | 2.8 | 1.5 | 9.6 |"),
+  EXPECT_NE(table.find("| a | 4 x 4 | 15 | 3 | 3 | eisp | 2.0 | 1.0 | 10.0 | 6.0 | 4 | 16 | 2.8 | 1.5 | 9.6 |"),
             std::string::npos)
       << table;
-  EXPECT_NE(table.find("| b | 5 x 5 | 17 | 3 | 0 | - |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| b | 5 x 5 | 17 | 3 | 0 | eisp | - |"), std::string::npos) << table;
 }
 
 std::string run_cli(const std::string& arguments, int* status = nullptr) {
@@ -241,10 +244,10 @@ TEST(EvaluationCli, GenerateThenOracle) {
   EXPECT_EQ(printed.at("energy_used").get<int>(), direct.energy_used());
   EXPECT_EQ(printed.at("path").size(), direct.path.size());
   // The evaluation row of this seed is what `eisp run` of the file gives.
-  const ScenarioRow row = evaluate_scenario(s, 0, 0, 42);
+  const ScenarioRow row = evaluate_scenario(s, 0, 0, 42).at(0);
   std::ostringstream expect;
-  expect << row.eisp_serviced << " target" << (row.eisp_serviced == 1 ? "" : "s") << " serviced, service reward "
-         << row.eisp_reward << ";";
+  expect << row.serviced << " target" << (row.serviced == 1 ? "" : "s") << " serviced, service reward " << row.reward
+         << ";";
   EXPECT_NE(run_cli("run -q " + file).find(expect.str()), std::string::npos) << expect.str();
   run_cli("generate --rows 5 --cols 5 --energy 3 --targets 3", &status);
   EXPECT_EQ(status, 2);

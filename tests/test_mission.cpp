@@ -59,7 +59,7 @@ void check_invariants(const Scenario& s, const MissionTrace& trace) {
     EXPECT_EQ(st.t, static_cast<int>(i));
     walk.push_back(st.cell);
     // Servicing: exactly when a target is here, new, and affordable.
-    const int ti = s.target_index(trace.environment.ground_truth(st.cell));
+    const int ti = s.target_index(trace.environment->ground_truth(st.cell));
     const bool should = ti >= 0 && !serviced[st.cell] && s.targets[ti].service_energy <= service;
     EXPECT_EQ(st.serviced.has_value(), should) << "t = " << st.t;
     if (should) {
@@ -69,7 +69,11 @@ void check_invariants(const Scenario& s, const MissionTrace& trace) {
       EXPECT_EQ(st.serviced->symbol, s.targets[ti].symbol);
     }
     EXPECT_EQ(st.service_energy_left, service);
-    EXPECT_GE(st.service_energy_left, 0);
+    EXPECT_GE(*st.service_energy_left, 0);
+    // SPEC §5: the robot's energies at this cell, before it leaves.
+    EXPECT_EQ(st.motion_energy_left, motion);
+    EXPECT_EQ(st.energy_left, s.energy - (trace.allocation.E_eps - motion) - (trace.allocation.E_kappa - service));
+    EXPECT_EQ(st.energy_left, *st.motion_energy_left + *st.service_energy_left);
     // Motion: one move to a neighbour, paying its entering cost.
     if (i + 1 < trace.steps.size()) {
       const CellId next = trace.steps[i + 1].cell;
@@ -84,14 +88,13 @@ void check_invariants(const Scenario& s, const MissionTrace& trace) {
     } else {
       EXPECT_FALSE(st.plan.has_value());
     }
-    EXPECT_EQ(st.motion_energy_left, motion);
-    EXPECT_GE(st.motion_energy_left, 0);
+    EXPECT_GE(motion, 0);
     // Knowledge: s_u of every cell for u its least distance to the walk so far.
     for (CellId x = 0; x < g.size(); ++x) {
       if (g.blocked(x)) continue;
       int u = 1 << 20;
       for (CellId w : walk) u = std::min(u, g.manhattan(x, w));
-      EXPECT_EQ(st.knowledge[x], u <= r.depth() ? trace.environment.symbol(x, u) : r.root());
+      EXPECT_EQ(st.knowledge[x], u <= r.depth() ? trace.environment->symbol(x, u) : r.root());
     }
   }
   for (int count : serviced) EXPECT_LE(count, 1);

@@ -7,6 +7,7 @@
 #include "eisp/model/tracking_model.h"
 #include "eisp/planning/coverage.h"
 #include "eisp/planning/rewards.h"
+#include "eisp/world/sensor.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -28,7 +29,7 @@ TEST(Rewards, FourCasesByHand) {
   TrackingModel tm(s.grid, s.refinement);
   std::vector<std::uint8_t> visited(16, 0);
   for (CellId x : {s.grid.id(0, 0), s.grid.id(0, 1)}) {
-    tm.observe(x, env);
+    tm.apply(SimulatedSensor(s.grid, s.refinement, env).observe(x));
     visited[x] = 1;
   }
   const RewardModel model(s, 2.0);

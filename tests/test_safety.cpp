@@ -111,10 +111,12 @@ class Safety : public testing::TestWithParam<Case> {
     for (std::size_t t = 0; t < trace.steps.size(); ++t) {
       const StepRecord& step = trace.steps[t];
       SCOPED_TRACE("step " + std::to_string(t));
-      EXPECT_GE(step.motion_energy_left, 0);
+      ASSERT_TRUE(step.motion_energy_left.has_value());
+      EXPECT_GE(*step.motion_energy_left, 0);
       if (t + 1 < trace.steps.size()) {
         const CellId next = trace.steps[t + 1].cell;
-        EXPECT_GE(step.motion_energy_left, to_goal[next]) << "the move left too little energy for the goal";
+        EXPECT_GE(*step.motion_energy_left - scenario_.grid.cost(next), to_goal[next])
+            << "the move left too little energy for the goal";
         ASSERT_TRUE(step.plan.has_value());
         EXPECT_EQ(step.plan->cells.front(), step.cell);
         EXPECT_EQ(step.plan->cells[1], next);
@@ -122,7 +124,7 @@ class Safety : public testing::TestWithParam<Case> {
         EXPECT_GE(step.plan->bound, step.plan->objective - 1e-9);
       }
     }
-    EXPECT_EQ(trace.result.motion_energy_used, split.E_eps - trace.steps.back().motion_energy_left);
+    EXPECT_EQ(trace.result.motion_energy_used, split.E_eps - *trace.steps.back().motion_energy_left);
     EXPECT_LE(trace.result.motion_energy_used, split.E_eps);
   }
 

@@ -96,8 +96,8 @@ TEST(TraceIo, FollowsSpecFieldByField) {
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"E", "E_goal", "E_kappa", "E_eps", "N"}) EXPECT_TRUE(j["allocation"].contains(key)) << key;
   EXPECT_EQ(j["allocation"]["E"], 22);
-  EXPECT_EQ(j["product"]["nodes"], trace.product_nodes);
-  EXPECT_EQ(j["product"]["edges"], trace.product_edges);
+  EXPECT_EQ(j["product"]["nodes"], trace.product_nodes());
+  EXPECT_EQ(j["product"]["edges"], trace.product_edges());
   ASSERT_EQ(j["environment"].size(), 8u);
   EXPECT_EQ(j["environment"][2][3].back(), "Fossil");
   EXPECT_EQ(j["environment"][2][3].size(), 3u);  // levels D..0

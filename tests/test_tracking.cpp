@@ -5,6 +5,7 @@
 
 #include "eisp/model/environment.h"
 #include "eisp/model/tracking_model.h"
+#include "eisp/world/sensor.h"
 #include "test_support.h"
 
 namespace eisp {
@@ -50,7 +51,7 @@ TEST(TrackingModel, WalkOnFiveByFive) {
   ASSERT_TRUE(bio1 == "Organic_Soil@1" || bio1 == "Dry_Soil@1");
   std::vector<int> previous_level(s.grid.size(), r.depth() + 1);
   for (int t = 0; t < 5; ++t) {
-    tm.observe(s.grid.id(walk[t]), env);
+    tm.apply(SimulatedSensor(s.grid, r, env).observe(s.grid.id(walk[t])));
     SCOPED_TRACE("t = " + std::to_string(t));
     EXPECT_EQ(sym(2, 3), expected[t][0]);
     EXPECT_EQ(sym(1, 1), expected[t][1]);

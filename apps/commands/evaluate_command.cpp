@@ -1,5 +1,6 @@
-// `eisp evaluate`: the regret evaluation of paper Table I (SPEC §3.7, §4): F.I. against EISP on
-// generated scenarios, in parallel (--jobs) and in slices (--shard) that `eisp merge` combines.
+// `eisp evaluate`: the regret evaluation of paper Table I (SPEC §3.7, §4, §7): F.I. against every
+// named policy on the same generated scenarios, in parallel (--jobs) and in slices (--shard) that `eisp merge`
+// combines.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "eisp/evaluation/evaluation.h"
 #include "eisp/input_error.h"
 #include "eisp/io/atomic_file.h"
+#include "eisp/policies/policy.h"
 
 namespace eisp::cli {
 
@@ -30,6 +32,7 @@ struct EvaluateArgs {
   std::string plot;
   bool save_scenarios = false;
   bool simulate_all = false;
+  std::vector<std::string> policies{"eisp"};
   PlannerFlags flags;
 };
 
@@ -73,6 +76,18 @@ void run(const EvaluateArgs& args) {
   config.adjust = [&args](Scenario& s) { args.flags.apply(s); };
   config.progress = progress_bar();
   config.simulate_all = args.simulate_all;
+  const auto names = policy_names();
+  for (const auto& p : args.policies)
+    if (std::find(names.begin(), names.end(), p) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("--policies", "unknown policy \"" + p + "\" (" + list + ")");
+    }
+  for (std::size_t i = 0; i < args.policies.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (args.policies[i] == args.policies[j])
+        throw InputError("--policies", "\"" + args.policies[i] + "\" is given twice");
+  config.policies = args.policies;
 
   // The options every scenario runs with (the planner seed aside), checked before the long run.
   Scenario probe = generate_scenario(config.cases.front().grid, 1);
@@ -82,9 +97,16 @@ void run(const EvaluateArgs& args) {
   ev.scenarios = config.scenarios;
   ev.seed = config.seed;
   ev.planner = planner_description(probe.planner);
+  ev.policies = config.policies;
   std::cerr << "eisp evaluate: " << config.cases.size() << " case(s) x " << config.scenarios << " scenario(s), seed "
             << config.seed << ", shard " << config.shard.index << "/" << config.shard.count << ", " << config.jobs
-            << " job(s), planner " << ev.planner << "\n";
+            << " job(s), policies " <<
+      [&] {
+        std::string list;
+        for (const auto& p : ev.policies) list += (list.empty() ? "" : ",") + p;
+        return list;
+      }() << ", planner "
+            << ev.planner << "\n";
   const auto start = std::chrono::steady_clock::now();
   ev.rows = run_evaluation(config);
   std::cerr << "done in " << clock_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
@@ -98,8 +120,8 @@ void add_evaluate_command(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();
   CLI::App* cmd =
       app.add_subcommand("evaluate",
-                         "regret of EISP against the full-information baseline on random scenarios (paper Table I);\n"
-                         "prints a Markdown table beside the paper's numbers");
+                         "regret of each policy against the full-information baseline on random scenarios (paper "
+                         "Table I);\nprints a Markdown table beside the paper's numbers");
   cmd->add_option("--cases", args->cases,
                   "\"paper\" (the 7 cases of Table I) or a case file (JSON, docs/evaluation.md)")
       ->capture_default_str();
@@ -114,8 +136,15 @@ void add_evaluate_command(CLI::App& app) {
                 "also write each scenario to OUT/scenarios/ (for `eisp run`)");
   cmd->add_flag("--simulate-all", args->simulate_all,
                 "also simulate missions with E_kappa below every service energy (reward 0 either way)");
-  cmd->add_option("--plot", args->plot, "draw the regret per case to this file (.png or .svg)");
-  args->flags.add_to(*cmd, /*with_seed=*/false);  // --seed is the base seed; planner seeds are per scenario
+  cmd->add_option("--plot", args->plot, "draw the regret per case and policy to this file (.png or .svg)");
+  std::string names;
+  for (const auto& n : policy_names()) names += (names.empty() ? "" : ",") + n;
+  cmd->add_option("--policies", args->policies,
+                  "policies to run on the same scenarios, comma-separated, from " + names + " (default: eisp)")
+      ->delimiter(',')
+      ->expected(1, -1);
+  // --seed is the base seed (planner seeds are per scenario); --policies replaces --policy.
+  args->flags.add_to(*cmd, /*with_seed=*/false, /*with_policy=*/false);
   cmd->callback([args] { run(*args); });
 }
 

@@ -15,15 +15,21 @@ void report_evaluation(const Evaluation& ev, const std::string& out, const std::
   }
   if (!plot.empty()) {
     const auto summary = summarise(ev);
-    std::vector<render::RegretBar> bars;
+    std::vector<render::RegretCase> cases;
     for (std::size_t i = 0; i < ev.cases.size(); ++i) {
       const auto& c = ev.cases[i];
-      if (summary[i].scenarios == 0) continue;
-      bars.push_back({std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " E" +
-                          std::to_string(c.grid.energy) + " T" + std::to_string(c.grid.targets),
-                      summary[i].regret, summary[i].regret_std, summary[i].regret_min, summary[i].regret_max});
+      render::RegretCase rc;
+      rc.label = std::to_string(c.grid.rows) + "x" + std::to_string(c.grid.cols) + " E" +
+                 std::to_string(c.grid.energy) + " T" + std::to_string(c.grid.targets);
+      if (c.paper) rc.paper = c.paper->regret;
+      int present = 0;
+      for (const auto& s : summary[i]) {
+        rc.bars.push_back({"", s.regret, s.regret_std, s.regret_min, s.regret_max});
+        present += s.scenarios;
+      }
+      if (present > 0) cases.push_back(std::move(rc));
     }
-    render::write_regret_plot(plot, bars);
+    render::write_regret_plot(plot, ev.policies, cases);
     std::cerr << "regret plot written to " << plot << "\n";
   }
 }

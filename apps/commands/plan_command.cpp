@@ -22,30 +22,27 @@ struct PlanArgs {
 void plan(PlanArgs& args) {
   Scenario scenario = read_scenario(args.scenario);
   args.flags.apply(scenario);
-  auto planner = make_planner(scenario.planner.backend);
   Mission mission(scenario);
-  StepRecord step;
-  step.cell = mission.cell();
-  step.serviced = mission.arrive();
-  step.knowledge = mission.knowledge().knowledge();
-  if (!mission.at_goal()) {
-    step.rewards = mission.rewards();
-    step.plan = planner->solve(mission.request(*step.rewards));
-    mission.advance(*step.plan);  // a trace's energies are read after the step's move
-  }
-  step.motion_energy_left = mission.motion_energy_left();
-  step.service_energy_left = mission.service_energy_left();
+  const StepRecord step = take_step(mission);
   if (args.json) {
     std::cout << step_to_json(scenario, step).dump(1) << "\n";
     return;
   }
-  if (!step.plan) {
+  if (mission.world().t() == 0 && step.cell == scenario.goal) {
     std::printf("the start is the goal: nothing to plan\n");
     return;
   }
+  if (!step.plan) {
+    std::printf("first step from [%d,%d] (policy %s): move to [%d,%d]\n", step.cell / scenario.grid.cols(),
+                step.cell % scenario.grid.cols(), std::string(mission.policy().name()).c_str(),
+                mission.cell() / scenario.grid.cols(), mission.cell() % scenario.grid.cols());
+    return;
+  }
   const PlanResult& p = *step.plan;
-  std::printf("first step from [%d,%d] with motion energy %d (planner %s)\n", step.cell / scenario.grid.cols(),
-              step.cell % scenario.grid.cols(), step.motion_energy_left, scenario.planner.backend.c_str());
+  std::printf("first step from [%d,%d] with motion energy %d (policy %s, planner %s)\n",
+              step.cell / scenario.grid.cols(), step.cell % scenario.grid.cols(),
+              step.motion_energy_left.value_or(step.energy_left), std::string(mission.policy().name()).c_str(),
+              scenario.planner.backend.c_str());
   std::printf("plan (%zu cells):", p.cells.size());
   for (CellId x : p.cells) std::printf(" [%d,%d]", x / scenario.grid.cols(), x % scenario.grid.cols());
   std::printf("\nobjective %.6f, bound %.6f, status %s, %lld nodes, %.3f ms\n", p.objective, p.bound,

@@ -5,11 +5,17 @@
 
 namespace eisp::cli {
 
-void PlannerFlags::add_to(CLI::App& command, bool with_seed) {
-  std::string names;
-  for (const auto& n : planner_names()) names += (names.empty() ? "" : "|") + n;
-  command.add_option("--planner", backend_, "planner backend: " + names + " (default: the scenario's, else bnb)")
-      ->check(CLI::IsMember(planner_names()));
+void PlannerFlags::add_to(CLI::App& command, bool with_seed, bool with_policy) {
+  for (const auto& option : choice_options()) {
+    const std::string key = option.key;
+    if (!with_policy && key == "policy") continue;
+    const PlannerOptions defaults;
+    command
+        .add_option(option.flag, choices_[key],
+                    std::string(option.description) + ": " + choice_list(option) +
+                        " (default: the scenario's planner." + key + ", else " + defaults.*option.field + ")")
+        ->check(CLI::IsMember(option.choices()));
+  }
   for (const auto& option : numeric_options()) {
     const std::string key = option.key;
     if (!with_seed && key == "seed") continue;
@@ -23,7 +29,10 @@ void PlannerFlags::add_to(CLI::App& command, bool with_seed) {
 }
 
 void PlannerFlags::apply(Scenario& scenario) const {
-  if (backend_) scenario.planner.backend = *backend_;
+  for (const auto& option : choice_options()) {
+    const auto it = choices_.find(option.key);
+    if (it != choices_.end() && it->second) scenario.planner.*option.field = *it->second;
+  }
   for (const auto& option : numeric_options()) {
     const auto it = options_.find(option.key);
     if (it == options_.end() || it->second->count() == 0) continue;

@@ -1,5 +1,5 @@
-// The planner flags shared by run, plan and evaluate, derived from the one option table
-// (include/eisp/planner_options.h): --planner, --lambda, --time-limit-s, ...
+// The policy and planner flags shared by run, plan and evaluate, derived from the one option
+// registry (include/eisp/planning/planner_options.h): --policy, --planner, --lambda, ...
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -13,13 +13,14 @@ namespace eisp::cli {
 
 class PlannerFlags {
  public:
-  // Adds the flags to `command`; without --seed when the command has its own (evaluate).
-  void add_to(CLI::App& command, bool with_seed = true);
-  // Overrides the scenario's planner options with the flags that were given.
+  // Adds the flags to `command`; without --seed when the command has its own (evaluate), and
+  // without --policy when it takes several (evaluate --policies).
+  void add_to(CLI::App& command, bool with_seed = true, bool with_policy = true);
+  // Overrides the scenario's options with the flags that were given.
   void apply(Scenario& scenario) const;
 
  private:
-  std::optional<std::string> backend_;
+  std::map<std::string, std::optional<std::string>> choices_;
   std::map<std::string, double> values_;
   std::map<std::string, CLI::Option*> options_;
   std::optional<int> service_energy_;

@@ -8,6 +8,7 @@
 #include "eisp/io/atomic_file.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/io/trace_io.h"
+#include "eisp/policies/policy.h"
 #include "eisp/world/mission.h"
 
 namespace eisp::cli {
@@ -25,47 +26,62 @@ std::string cell_text(const Grid& g, CellId x) {
   return "[" + std::to_string(x / g.cols()) + "," + std::to_string(x % g.cols()) + "]";
 }
 
+std::string energy_text(const std::optional<int>& v) {
+  return v ? std::to_string(*v) : "-";
+}
+
 void print_step(const Scenario& s, const StepRecord& step) {
   const std::string serviced =
       step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
-  if (step.plan) {
-    std::printf("%4d  %-8s %7d %8d  %-13s %10.4f %10.4f %9.3f  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
-                step.motion_energy_left, step.service_energy_left, serviced.c_str(), step.plan->objective,
-                step.plan->bound, step.plan->solve_ms, std::string(to_string(step.plan->status)).c_str());
-  } else {
-    std::printf("%4d  %-8s %7d %8d  %-13s %10s %10s %9s  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
-                step.motion_energy_left, step.service_energy_left, serviced.c_str(), "-", "-", "-", "goal");
-  }
+  std::printf("%4d  %-8s %6d %7s %8s  %-13s ", step.t, cell_text(s.grid, step.cell).c_str(), step.energy_left,
+              energy_text(step.motion_energy_left).c_str(), energy_text(step.service_energy_left).c_str(),
+              serviced.c_str());
+  if (step.plan)
+    std::printf("%10.4f %10.4f %9.3f  %s\n", step.plan->objective, step.plan->bound, step.plan->solve_ms,
+                std::string(to_string(step.plan->status)).c_str());
+  else if (step.cell == s.goal)
+    std::printf("%10s %10s %9s  %s\n", "-", "-", "-", "goal");
+  else
+    std::printf("%10s %10s %9.3f  %s\n", "-", "-", step.decide_ms, "decided");
   std::fflush(stdout);
+}
+
+void print_header(const RunArgs& args, const Scenario& scenario, const Mission& mission) {
+  std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, policy %s", args.scenario.c_str(),
+              scenario.grid.rows(), scenario.grid.cols(), cell_text(scenario.grid, scenario.start).c_str(),
+              cell_text(scenario.grid, scenario.goal).c_str(), scenario.refinement.depth(),
+              std::string(mission.policy().name()).c_str());
+  if (dynamic_cast<const PlanningPolicy*>(&mission.policy()))
+    std::printf(", planner %s", scenario.planner.backend.c_str());
+  std::printf("\n");
+  const EnergySplit& split = mission.allocation();
+  if (mission.policy().split())
+    std::printf("energy: E = %d, E_goal = %d, E_kappa = %d (service), E_eps = %d (motion), N = %.3g\n", split.E,
+                split.E_goal, split.E_kappa, split.E_eps, split.N);
+  else
+    std::printf("energy: E = %d, E_goal = %d, one pool for motion and service\n", split.E, split.E_goal);
+  std::printf("%4s  %-8s %6s %7s %8s  %-13s %10s %10s %9s  %s\n", "t", "cell", "energy", "motion", "service",
+              "serviced", "objective", "bound", "solve_ms", "status");
 }
 
 void run(RunArgs& args) {
   Scenario scenario = read_scenario(args.scenario);
   args.flags.apply(scenario);
   if (!args.trace.empty()) check_output_file(args.trace, "--trace");
-  auto planner = make_planner(scenario.planner.backend);
   MissionOptions options;
   if (!args.quiet) {
-    const EnergySplit split = EnergySplit::compute(scenario);
-    std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, planner %s\n", args.scenario.c_str(),
-                scenario.grid.rows(), scenario.grid.cols(), cell_text(scenario.grid, scenario.start).c_str(),
-                cell_text(scenario.grid, scenario.goal).c_str(), scenario.refinement.depth(),
-                scenario.planner.backend.c_str());
-    std::printf("energy: E = %d, E_goal = %d, E_kappa = %d (service), E_eps = %d (motion), N = %.3g\n", split.E,
-                split.E_goal, split.E_kappa, split.E_eps, split.N);
-    std::printf("%4s  %-8s %7s %8s  %-13s %10s %10s %9s  %s\n", "t", "cell", "motion", "service", "serviced",
-                "objective", "bound", "solve_ms", "status");
+    options.on_start = [&](const Mission& mission) { print_header(args, scenario, mission); };
     options.on_step = [&](const StepRecord& step) { print_step(scenario, step); };
   }
   options.keep_maps = !args.trace.empty();
-  const MissionTrace trace = run_mission(scenario, *planner, options);
+  const MissionTrace trace = run_mission(scenario, options);
   if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_json(scenario, trace).dump(1) + "\n");
   const MissionSummary& r = trace.result;
   std::printf(
       "result: %s after %d moves; %d target%s serviced, service reward %g; energy used: motion %d, service %d; "
-      "planning %.1f ms in all\n",
+      "deciding %.1f ms in all\n",
       r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
-      r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.planning_ms);
+      r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.decide_ms);
   if (!args.trace.empty()) std::printf("trace written to %s\n", args.trace.c_str());
 }
 

@@ -1,5 +1,5 @@
-// The regret evaluation runner (SPEC §3.7): every scenario of the shard, F.I. and EISP on the same
-// realised environment, on a pool of threads. Each scenario's seed depends only on (base seed,
+// The regret evaluation runner (SPEC §3.7, §7): every scenario of the shard, F.I. and every policy
+// on the same realised environment, on a pool of threads. Each scenario's seed depends only on (base seed,
 // case, index), and rows are stored by position, so results do not depend on the thread count.
 #include "eisp/evaluation/evaluation.h"
 
@@ -16,12 +16,49 @@
 #include "eisp/model/environment.h"
 #include "eisp/planning/energy_split.h"
 #include "eisp/planning/planner.h"
+#include "eisp/policies/policy.h"
 #include "eisp/world/mission.h"
 
 namespace eisp {
 
-ScenarioRow evaluate_scenario(const Scenario& scenario, int case_index, int index, std::uint64_t seed,
-                              bool simulate_all) {
+namespace {
+
+// One policy's mission on the realised environment.
+ScenarioRow policy_row(const Scenario& base, const Environment& env, const std::string& policy, ScenarioRow row,
+                       bool simulate_all) {
+  Scenario scenario = base;
+  scenario.planner.policy = policy;
+  row.policy = policy;
+  auto chosen = make_policy(scenario);
+  if (const auto split = chosen->split()) {
+    row.service_energy = split->E_kappa;
+    if (!simulate_all && split->E_kappa < scenario.min_service_energy()) {
+      row.simulated = false;
+      row.reached_goal = true;  // the pruned product DAG makes every mission reach the goal (SPEC §3.2)
+      return row;
+    }
+  }
+  MissionOptions options;
+  options.keep_maps = false;
+  int unproven = 0;
+  options.on_step = [&unproven](const StepRecord& step) {
+    if (step.plan && !step.plan->proven_optimal()) ++unproven;
+  };
+  const MissionTrace trace = run_mission(scenario, options, &env, std::move(chosen));
+  const MissionSummary& r = trace.result;
+  row.serviced = r.targets_serviced;
+  row.reward = r.service_reward;
+  row.energy_used = r.motion_energy_used + r.service_energy_used;
+  row.moves = r.moves;
+  row.reached_goal = r.reached_goal;
+  row.unproven_steps = unproven;
+  return row;
+}
+
+}  // namespace
+
+std::vector<ScenarioRow> evaluate_scenario(const Scenario& scenario, int case_index, int index, std::uint64_t seed,
+                                           const std::vector<std::string>& policies, bool simulate_all) {
   const Environment env = Environment::realise(scenario);
   const OracleResult fi = solve_full_information(scenario, env);
   ScenarioRow row;
@@ -32,31 +69,9 @@ ScenarioRow evaluate_scenario(const Scenario& scenario, int case_index, int inde
   row.fi_serviced = static_cast<int>(fi.serviced.size());
   row.fi_reward = fi.reward;
   row.fi_energy_used = fi.energy_used();
-
-  const EnergySplit split = EnergySplit::compute(scenario);
-  row.service_energy = split.E_kappa;
-  if (!simulate_all && split.E_kappa < scenario.min_service_energy()) {
-    row.eisp_simulated = false;
-    row.eisp_reached_goal = true;  // the pruned product DAG makes every mission reach the goal (SPEC §3.2)
-    return row;
-  }
-  auto planner = make_planner(scenario.planner.backend);
-  MissionOptions options;
-  options.keep_maps = false;
-  int unproven = 0;
-  options.on_step = [&unproven](const StepRecord& step) {
-    if (step.plan && !step.plan->proven_optimal()) ++unproven;
-  };
-  const MissionTrace trace = run_mission(scenario, *planner, options, &env);
-
-  const MissionSummary& r = trace.result;
-  row.eisp_serviced = r.targets_serviced;
-  row.eisp_reward = r.service_reward;
-  row.eisp_energy_used = r.motion_energy_used + r.service_energy_used;
-  row.eisp_moves = r.moves;
-  row.eisp_reached_goal = r.reached_goal;
-  row.unproven_steps = unproven;
-  return row;
+  std::vector<ScenarioRow> rows;
+  for (const auto& policy : policies) rows.push_back(policy_row(scenario, env, policy, row, simulate_all));
+  return rows;
 }
 
 std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
@@ -70,7 +85,7 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
       if (config.shard.holds(global)) tasks.push_back({c, j});
   if (!config.scenario_dir.empty()) std::filesystem::create_directories(config.scenario_dir);
 
-  std::vector<ScenarioRow> rows(tasks.size());
+  std::vector<std::vector<ScenarioRow>> rows(tasks.size());
   std::vector<std::exception_ptr> errors(tasks.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
@@ -92,7 +107,7 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
                ("case" + std::to_string(task.case_index + 1) + "_" + std::to_string(task.index) + ".json"))
                   .string(),
               scenario_to_json(s).dump(1) + "\n");
-        rows[t] = evaluate_scenario(s, task.case_index, task.index, seed, config.simulate_all);
+        rows[t] = evaluate_scenario(s, task.case_index, task.index, seed, config.policies, config.simulate_all);
       } catch (...) {
         errors[t] = std::current_exception();
         failed = true;
@@ -111,7 +126,10 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
   }
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  return rows;
+  std::vector<ScenarioRow> flat;
+  for (auto& scenario_rows : rows)
+    for (auto& r : scenario_rows) flat.push_back(std::move(r));
+  return flat;
 }
 
 }  // namespace eisp

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "eisp/evaluation/evaluation.h"
 #include "eisp/input_error.h"
@@ -17,23 +18,24 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kFormat = "eisp-evaluation";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: a row per (scenario, policy)
 
 json row_to_json(const ScenarioRow& r) {
   return {{"case", r.case_index + 1},
           {"index", r.index},
           {"seed", r.seed},
+          {"policy", r.policy},
           {"targets_present", r.targets_present},
           {"fi_serviced", r.fi_serviced},
           {"fi_reward", r.fi_reward},
           {"fi_energy_used", r.fi_energy_used},
-          {"eisp_serviced", r.eisp_serviced},
-          {"eisp_reward", r.eisp_reward},
-          {"eisp_energy_used", r.eisp_energy_used},
-          {"eisp_moves", r.eisp_moves},
-          {"eisp_reached_goal", r.eisp_reached_goal},
-          {"eisp_simulated", r.eisp_simulated},
-          {"service_energy", r.service_energy},
+          {"serviced", r.serviced},
+          {"reward", r.reward},
+          {"energy_used", r.energy_used},
+          {"moves", r.moves},
+          {"reached_goal", r.reached_goal},
+          {"simulated", r.simulated},
+          {"service_energy", r.service_energy ? json(*r.service_energy) : json(nullptr)},
           {"regret", r.regret()},
           {"unproven_steps", r.unproven_steps}};
 }
@@ -43,17 +45,18 @@ ScenarioRow row_from_json(const json& j) {
   r.case_index = j.at("case").get<int>() - 1;
   r.index = j.at("index").get<int>();
   r.seed = j.at("seed").get<std::uint64_t>();
+  r.policy = j.at("policy").get<std::string>();
   r.targets_present = j.at("targets_present").get<int>();
   r.fi_serviced = j.at("fi_serviced").get<int>();
   r.fi_reward = j.at("fi_reward").get<double>();
   r.fi_energy_used = j.at("fi_energy_used").get<int>();
-  r.eisp_serviced = j.at("eisp_serviced").get<int>();
-  r.eisp_reward = j.at("eisp_reward").get<double>();
-  r.eisp_energy_used = j.at("eisp_energy_used").get<int>();
-  r.eisp_moves = j.at("eisp_moves").get<int>();
-  r.eisp_reached_goal = j.at("eisp_reached_goal").get<bool>();
-  r.eisp_simulated = j.at("eisp_simulated").get<bool>();
-  r.service_energy = j.at("service_energy").get<int>();
+  r.serviced = j.at("serviced").get<int>();
+  r.reward = j.at("reward").get<double>();
+  r.energy_used = j.at("energy_used").get<int>();
+  r.moves = j.at("moves").get<int>();
+  r.reached_goal = j.at("reached_goal").get<bool>();
+  r.simulated = j.at("simulated").get<bool>();
+  if (!j.at("service_energy").is_null()) r.service_energy = j.at("service_energy").get<int>();
   r.unproven_steps = j.at("unproven_steps").get<int>();
   return r;
 }
@@ -63,9 +66,13 @@ ScenarioRow row_from_json(const json& j) {
 json evaluation_to_json(const Evaluation& ev) {
   json rows = json::array();
   for (const auto& r : ev.rows) rows.push_back(row_to_json(r));
-  return {{"format", kFormat},     {"version", kVersion},
-          {"seed", ev.seed},       {"scenarios", ev.scenarios},
-          {"planner", ev.planner}, {"cases", cases_to_json(ev.cases).at("cases")},
+  return {{"format", kFormat},
+          {"version", kVersion},
+          {"seed", ev.seed},
+          {"scenarios", ev.scenarios},
+          {"planner", ev.planner},
+          {"policies", ev.policies},
+          {"cases", cases_to_json(ev.cases).at("cases")},
           {"rows", rows}};
 }
 
@@ -78,6 +85,7 @@ Evaluation evaluation_from_json(const json& document, const std::string& source)
     ev.seed = document.at("seed").get<std::uint64_t>();
     ev.scenarios = document.at("scenarios").get<int>();
     ev.planner = document.at("planner").get<std::string>();
+    ev.policies = document.at("policies").get<std::vector<std::string>>();
     ev.cases = cases_from_json(json{{"cases", document.at("cases")}});
     for (const auto& r : document.at("rows")) ev.rows.push_back(row_from_json(r));
   } catch (const json::exception& e) {
@@ -118,20 +126,27 @@ Evaluation merge_evaluations(const std::vector<std::string>& dirs) {
       merged.scenarios = ev.scenarios;
       merged.seed = ev.seed;
       merged.planner = ev.planner;
+      merged.policies = ev.policies;
     } else if (ev.cases != merged.cases || ev.scenarios != merged.scenarios || ev.seed != merged.seed ||
-               ev.planner != merged.planner) {
+               ev.planner != merged.planner || ev.policies != merged.policies) {
       throw InputError("", file + " comes from a different evaluation than " + dirs[0] +
-                               " (cases, --scenarios, --seed or planner options differ)");
+                               " (cases, --scenarios, --seed, planner options or --policies differ)");
     }
-    for (const auto& r : ev.rows) {
-      if (!seen.insert({r.case_index, r.index}).second)
-        throw InputError("", file + " repeats case " + std::to_string(r.case_index + 1) + " scenario " +
-                                 std::to_string(r.index) + " (the same shard given twice?)");
-      merged.rows.push_back(r);
-    }
+    std::set<std::pair<int, int>> here;
+    for (const auto& r : ev.rows) here.insert({r.case_index, r.index});
+    for (const auto& key : here)
+      if (seen.count(key))
+        throw InputError("", file + " repeats case " + std::to_string(key.first + 1) + " scenario " +
+                                 std::to_string(key.second) + " (the same shard given twice?)");
+    seen.insert(here.begin(), here.end());
+    merged.rows.insert(merged.rows.end(), ev.rows.begin(), ev.rows.end());
   }
-  std::sort(merged.rows.begin(), merged.rows.end(), [](const ScenarioRow& a, const ScenarioRow& b) {
-    return std::pair(a.case_index, a.index) < std::pair(b.case_index, b.index);
+  const auto position = [&](const std::string& p) {
+    return std::find(merged.policies.begin(), merged.policies.end(), p) - merged.policies.begin();
+  };
+  std::sort(merged.rows.begin(), merged.rows.end(), [&](const ScenarioRow& a, const ScenarioRow& b) {
+    return std::tuple(a.case_index, a.index, position(a.policy)) <
+           std::tuple(b.case_index, b.index, position(b.policy));
   });
   return merged;
 }

@@ -39,66 +39,72 @@ std::string planner_description(const PlannerOptions& o) {
   return out.str();
 }
 
-std::vector<CaseSummary> summarise(const Evaluation& ev) {
-  std::vector<CaseSummary> out(ev.cases.size());
-  std::vector<std::vector<double>> regrets(ev.cases.size());
+std::vector<std::vector<CaseSummary>> summarise(const Evaluation& ev) {
+  const std::size_t policies = ev.policies.size();
+  std::vector<std::vector<CaseSummary>> out(ev.cases.size(), std::vector<CaseSummary>(policies));
+  std::vector<std::vector<std::vector<double>>> regrets(ev.cases.size(), std::vector<std::vector<double>>(policies));
   for (const auto& row : ev.rows) {
-    CaseSummary& c = out[static_cast<std::size_t>(row.case_index)];
+    const auto p =
+        static_cast<std::size_t>(std::find(ev.policies.begin(), ev.policies.end(), row.policy) - ev.policies.begin());
+    if (p >= policies) continue;
+    CaseSummary& c = out[static_cast<std::size_t>(row.case_index)][p];
     ++c.scenarios;
     c.fi_serviced += row.fi_serviced;
-    c.nii_serviced += row.eisp_serviced;
+    c.serviced += row.serviced;
     c.fi_reward += row.fi_reward;
-    c.nii_reward += row.eisp_reward;
+    c.reward += row.reward;
     c.unproven_steps += row.unproven_steps;
-    regrets[static_cast<std::size_t>(row.case_index)].push_back(row.regret());
+    regrets[static_cast<std::size_t>(row.case_index)][p].push_back(row.regret());
   }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    CaseSummary& c = out[i];
-    const auto& r = regrets[i];
-    if (r.empty()) continue;
-    const double n = static_cast<double>(r.size());
-    c.fi_serviced /= n;
-    c.nii_serviced /= n;
-    c.fi_reward /= n;
-    c.nii_reward /= n;
-    double sum = 0;
-    for (double v : r) sum += v;
-    c.regret = sum / n;
-    double squares = 0;
-    for (double v : r) squares += (v - c.regret) * (v - c.regret);
-    c.regret_std = r.size() > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
-    c.regret_min = *std::min_element(r.begin(), r.end());
-    c.regret_max = *std::max_element(r.begin(), r.end());
-  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t p = 0; p < policies; ++p) {
+      CaseSummary& c = out[i][p];
+      const auto& r = regrets[i][p];
+      if (r.empty()) continue;
+      const double n = static_cast<double>(r.size());
+      c.fi_serviced /= n;
+      c.serviced /= n;
+      c.fi_reward /= n;
+      c.reward /= n;
+      double sum = 0;
+      for (double v : r) sum += v;
+      c.regret = sum / n;
+      double squares = 0;
+      for (double v : r) squares += (v - c.regret) * (v - c.regret);
+      c.regret_std = r.size() > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
+      c.regret_min = *std::min_element(r.begin(), r.end());
+      c.regret_max = *std::max_element(r.begin(), r.end());
+    }
   return out;
 }
 
 std::string markdown_table(const Evaluation& ev) {
   const auto summary = summarise(ev);
   std::ostringstream out;
-  out << "| Case | Grid | E | Targets present | Scenarios | F.I. serviced | N.I.I. serviced | Mean regret | Regret std "
-         "| "
-         "Regret min | Regret max | Paper F.I. | Paper N.I.I. | Paper regret |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| Case | Grid | E | Targets present | Scenarios | Policy | F.I. serviced | Serviced | Mean regret | Regret "
+         "std | Regret min | Regret max | Paper F.I. | Paper N.I.I. | Paper regret |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  int unproven = 0;
   for (std::size_t i = 0; i < ev.cases.size(); ++i) {
     const EvaluationCase& c = ev.cases[i];
-    const CaseSummary& s = summary[i];
-    out << "| " << c.name << " | " << c.grid.rows << " x " << c.grid.cols << " | " << c.grid.energy << " | "
-        << c.grid.targets << " | " << s.scenarios << " | ";
-    if (s.scenarios == 0)
-      out << "- | - | - | - | - | - | ";
-    else
-      out << format("%.1f", s.fi_serviced) << " | " << format("%.1f", s.nii_serviced) << " | "
-          << format("%.1f", s.regret) << " | " << format("%.1f", s.regret_std) << " | " << format("%g", s.regret_min)
-          << " | " << format("%g", s.regret_max) << " | ";
-    if (c.paper)
-      out << format("%g", c.paper->fi_serviced) << " | " << format("%g", c.paper->nii_serviced) << " | "
-          << format("%g", c.paper->regret) << " |\n";
-    else
-      out << "- | - | - |\n";
+    for (std::size_t p = 0; p < ev.policies.size(); ++p) {
+      const CaseSummary& s = summary[i][p];
+      unproven += s.unproven_steps;
+      out << "| " << c.name << " | " << c.grid.rows << " x " << c.grid.cols << " | " << c.grid.energy << " | "
+          << c.grid.targets << " | " << s.scenarios << " | " << ev.policies[p] << " | ";
+      if (s.scenarios == 0)
+        out << "- | - | - | - | - | - | ";
+      else
+        out << format("%.1f", s.fi_serviced) << " | " << format("%.1f", s.serviced) << " | " << format("%.1f", s.regret)
+            << " | " << format("%.1f", s.regret_std) << " | " << format("%g", s.regret_min) << " | "
+            << format("%g", s.regret_max) << " | ";
+      if (c.paper)
+        out << format("%g", c.paper->fi_serviced) << " | " << format("%g", c.paper->nii_serviced) << " | "
+            << format("%g", c.paper->regret) << " |\n";
+      else
+        out << "- | - | - |\n";
+    }
   }
-  int unproven = 0;
-  for (const auto& s : summary) unproven += s.unproven_steps;
   if (unproven > 0)
     out << "\n"
         << unproven << " planning step(s) stopped at the time or node limit: those missions may differ between runs.\n";
@@ -107,17 +113,18 @@ std::string markdown_table(const Evaluation& ev) {
 
 std::string rows_csv(const Evaluation& ev) {
   std::ostringstream out;
-  out << "case,case_name,rows,cols,energy,targets,index,seed,targets_present,fi_serviced,fi_reward,fi_energy_used,"
-         "eisp_serviced,eisp_reward,eisp_energy_used,eisp_moves,eisp_reached_goal,eisp_simulated,service_energy,regret,"
+  out << "case,case_name,rows,cols,energy,targets,index,seed,policy,targets_present,fi_serviced,fi_reward,"
+         "fi_energy_used,serviced,reward,energy_used,moves,reached_goal,simulated,service_energy,regret,"
          "unproven_steps\n";
   for (const auto& r : ev.rows) {
     const EvaluationCase& c = ev.cases[static_cast<std::size_t>(r.case_index)];
     out << r.case_index + 1 << "," << csv_field(c.name) << "," << c.grid.rows << "," << c.grid.cols << ","
-        << c.grid.energy << "," << c.grid.targets << "," << r.index << "," << r.seed << "," << r.targets_present << ","
-        << r.fi_serviced << "," << format("%.10g", r.fi_reward) << "," << r.fi_energy_used << "," << r.eisp_serviced
-        << "," << format("%.10g", r.eisp_reward) << "," << r.eisp_energy_used << "," << r.eisp_moves << ","
-        << (r.eisp_reached_goal ? "true" : "false") << "," << (r.eisp_simulated ? "true" : "false") << ","
-        << r.service_energy << "," << format("%.10g", r.regret()) << "," << r.unproven_steps << "\n";
+        << c.grid.energy << "," << c.grid.targets << "," << r.index << "," << r.seed << "," << csv_field(r.policy)
+        << "," << r.targets_present << "," << r.fi_serviced << "," << format("%.10g", r.fi_reward) << ","
+        << r.fi_energy_used << "," << r.serviced << "," << format("%.10g", r.reward) << "," << r.energy_used << ","
+        << r.moves << "," << (r.reached_goal ? "true" : "false") << "," << (r.simulated ? "true" : "false") << ","
+        << (r.service_energy ? std::to_string(*r.service_energy) : std::string()) << "," << format("%.10g", r.regret())
+        << "," << r.unproven_steps << "\n";
   }
   return out.str();
 }

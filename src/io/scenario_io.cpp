@@ -51,14 +51,14 @@ void expect(bool ok, const json& j, const std::string& path, const char* what) {
 }
 
 // Rejects keys not in `allowed` and returns obj (after checking it is an object).
-const json& object(const json& j, const std::string& path, std::initializer_list<const char*> allowed) {
+const json& object(const json& j, const std::string& path, const std::vector<std::string>& allowed) {
   expect(j.is_object(), j, path, "an object");
   for (const auto& item : j.items()) {
     // A named copy, not a structured binding: clang 14 cannot capture bindings in lambdas.
     const std::string key = item.key();
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+    if (std::none_of(allowed.begin(), allowed.end(), [&](const std::string& a) { return key == a; })) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw InputError(join(path, key), "unknown key (allowed here: " + list + ")");
     }
   }
@@ -268,8 +268,12 @@ void read_environment(const json& j, Scenario& s) {
 }
 
 void read_planner(const json& j, PlannerOptions& o) {
-  object(j, "planner",
-         {"lambda", "exploration_reward", "seed", "energy_split", "time_limit_s", "node_limit", "backend"});
+  // The keys in the order of the option tables, energy_split where geometric_p would be.
+  std::vector<std::string> keys;
+  for (const auto& option : numeric_options())
+    keys.push_back(std::string(option.key) == "geometric_p" ? "energy_split" : option.key);
+  for (const auto& option : choice_options()) keys.push_back(option.key);
+  object(j, "planner", keys);
   for (const auto& option : numeric_options()) {
     if (std::string(option.key) == "geometric_p" || !j.contains(option.key)) continue;
     const std::string path = join("planner", option.key);
@@ -277,13 +281,13 @@ void read_planner(const json& j, PlannerOptions& o) {
     check_option(option, v, path);
     o.*option.field = v;
   }
-  if (j.contains("backend")) {
-    expect(j["backend"].is_string(), j["backend"], "planner.backend", "a string");
-    const auto name = j["backend"].get<std::string>();
-    const auto names = planner_names();
-    if (std::find(names.begin(), names.end(), name) == names.end())
-      throw InputError("planner.backend", "unknown backend \"" + name + "\" (bnb, milp, brute)");
-    o.backend = name;
+  for (const auto& option : choice_options()) {
+    if (!j.contains(option.key)) continue;
+    const std::string path = join("planner", option.key);
+    expect(j[option.key].is_string(), j[option.key], path, "a string");
+    const auto name = j[option.key].get<std::string>();
+    check_choice(option, name, path);
+    o.*option.field = name;
   }
   if (j.contains("energy_split")) {
     const json& e = object(j["energy_split"], "planner.energy_split", {"geometric_p", "service_energy"});
@@ -533,6 +537,16 @@ json scenario_to_json(const Scenario& s) {
                   {"time_limit_s", o.time_limit_s},
                   {"backend", o.backend}};
   if (o.node_limit != PlannerOptions{}.node_limit) planner["node_limit"] = o.node_limit;
+  // Options beyond the paper's are written only when they differ from their defaults, so that
+  // the scenario files of the paper's setting stay as they were.
+  for (const auto& option : numeric_options()) {
+    const std::string key = option.key;
+    if (planner.contains(key) || key == "geometric_p") continue;
+    if (o.*option.field != PlannerOptions{}.*option.field) planner[key] = o.*option.field;
+  }
+  for (const auto& option : choice_options())
+    if (!planner.contains(option.key) && o.*option.field != PlannerOptions{}.*option.field)
+      planner[option.key] = o.*option.field;
   return {{"grid", grid},
           {"start", pair(s.start)},
           {"goal", pair(s.goal)},

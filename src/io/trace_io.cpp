@@ -36,8 +36,10 @@ json step_to_json(const Scenario& s, const StepRecord& step) {
   json j;
   j["t"] = step.t;
   j["cell"] = cell_json(g, step.cell);
-  j["motion_energy_left"] = step.motion_energy_left;
-  j["service_energy_left"] = step.service_energy_left;
+  auto optional_int = [](const std::optional<int>& v) { return v ? json(*v) : json(nullptr); };
+  j["motion_energy_left"] = optional_int(step.motion_energy_left);
+  j["service_energy_left"] = optional_int(step.service_energy_left);
+  j["energy_left"] = step.energy_left;
   j["serviced"] =
       step.serviced ? json{{"symbol", step.serviced->symbol}, {"reward", step.serviced->reward}} : json(nullptr);
   j["knowledge"] = step.knowledge.empty()
@@ -58,7 +60,14 @@ json step_to_json(const Scenario& s, const StepRecord& step) {
   } else {
     for (const char* key : {"plan", "objective", "bound", "proven_optimal", "solve_ms", "status", "nodes_explored"})
       j[key] = nullptr;
+    // A policy without a coverage plan may still say where it intends to go (SPEC §7).
+    if (!step.intended.empty()) {
+      json plan = json::array();
+      for (CellId x : step.intended) plan.push_back(cell_json(g, x));
+      j["plan"] = plan;
+    }
   }
+  j["decide_ms"] = step.decide_ms;
   return j;
 }
 
@@ -67,13 +76,23 @@ json trace_to_json(const Scenario& s, const MissionTrace& trace) {
   const Refinement& ref = s.refinement;
   const EnergySplit& a = trace.allocation;
   json j;
-  j["allocation"] = {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", a.E_kappa}, {"E_eps", a.E_eps}, {"N", a.N}};
-  j["product"] = {{"nodes", trace.product_nodes}, {"edges", trace.product_edges}};
-  j["environment"] = grid_map(g, [&](CellId x) {
-    json chain = json::array();
-    for (int d = ref.depth(); d >= 0; --d) chain.push_back(ref.name(trace.environment.symbol(x, d)));
-    return chain;
-  });
+  json policy = trace.policy_options.is_object() ? trace.policy_options : json::object();
+  policy["name"] = trace.policy;
+  j["policy"] = policy;
+  if (trace.pooled)
+    j["allocation"] = {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", nullptr}, {"E_eps", nullptr}, {"N", nullptr}};
+  else
+    j["allocation"] = {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", a.E_kappa}, {"E_eps", a.E_eps}, {"N", a.N}};
+  j["product"] =
+      trace.product ? json{{"nodes", trace.product->first}, {"edges", trace.product->second}} : json(nullptr);
+  if (trace.environment)
+    j["environment"] = grid_map(g, [&](CellId x) {
+      json chain = json::array();
+      for (int d = ref.depth(); d >= 0; --d) chain.push_back(ref.name(trace.environment->symbol(x, d)));
+      return chain;
+    });
+  else
+    j["environment"] = nullptr;
   // Beyond SPEC §5, for viewers: the world's fixed facts.
   j["grid"] = {{"rows", g.rows()}, {"cols", g.cols()}};
   j["start"] = cell_json(g, s.start);
@@ -92,7 +111,8 @@ json trace_to_json(const Scenario& s, const MissionTrace& trace) {
                  {"moves", r.moves},
                  {"motion_energy_used", r.motion_energy_used},
                  {"service_energy_used", r.service_energy_used},
-                 {"planning_ms", r.planning_ms}};
+                 {"planning_ms", r.planning_ms},
+                 {"decide_ms", r.decide_ms}};
   return j;
 }
 

@@ -117,4 +117,20 @@ double Refinement::probability(SymbolId m, SymbolId ground) const {
   return gi < 0 ? 0.0 : dist_[static_cast<std::size_t>(m)][static_cast<std::size_t>(gi)];
 }
 
+bool Refinement::refines(SymbolId finer, SymbolId coarser) const {
+  if (finer == coarser) return true;
+  if (level(finer) >= level(coarser)) return false;
+  // Depth-first over the children of `coarser` that are still above `finer`'s level.
+  std::vector<SymbolId> stack{coarser};
+  while (!stack.empty()) {
+    const SymbolId m = stack.back();
+    stack.pop_back();
+    for (const auto& [child, p] : node(m).children) {
+      if (child == finer) return true;
+      if (level(child) > level(finer)) stack.push_back(child);
+    }
+  }
+  return false;
+}
+
 }  // namespace eisp

@@ -1,6 +1,6 @@
 #include "eisp/model/tracking_model.h"
 
-#include <algorithm>
+#include "eisp/input_error.h"
 
 namespace eisp {
 
@@ -10,20 +10,25 @@ TrackingModel::TrackingModel(const Grid& grid, const Refinement& refinement)
       knowledge_(grid.size(), refinement.root()),
       unobserved_(grid.free_count()) {}
 
-void TrackingModel::observe(CellId robot, const Environment& environment) {
-  const int depth = refinement_->depth();
-  const Cell at = grid_->cell(robot);
-  for (int r = std::max(0, at.row - depth); r <= std::min(grid_->rows() - 1, at.row + depth); ++r) {
-    const int span = depth - std::abs(r - at.row);
-    for (int c = std::max(0, at.col - span); c <= std::min(grid_->cols() - 1, at.col + span); ++c) {
-      const CellId x = grid_->id(r, c);
-      if (grid_->blocked(x)) continue;
-      const int u = std::abs(r - at.row) + std::abs(c - at.col);
-      if (u < refinement_->level(knowledge_[x])) {
-        if (knowledge_[x] == refinement_->root()) --unobserved_;
-        knowledge_[x] = environment.symbol(x, u);
-      }
-    }
+void TrackingModel::check(const Observation& observation) const {
+  for (const SeenCell& seen : observation.cells) {
+    const SymbolId m = knowledge_[seen.cell];
+    if (refinement_->refines(seen.symbol, m) || refinement_->refines(m, seen.symbol)) continue;
+    const Cell c = grid_->cell(seen.cell);
+    throw InputError("observation[" + std::to_string(c.row) + "," + std::to_string(c.col) + "]",
+                     "\"" + refinement_->name(seen.symbol) + "\" (level " +
+                         std::to_string(refinement_->level(seen.symbol)) + ") contradicts the cell's knowledge \"" +
+                         refinement_->name(m) + "\" (level " + std::to_string(refinement_->level(m)) +
+                         "): it is not a refinement of it");
+  }
+}
+
+void TrackingModel::apply(const Observation& observation) {
+  for (const SeenCell& seen : observation.cells) {
+    SymbolId& m = knowledge_[seen.cell];
+    if (refinement_->level(seen.symbol) >= refinement_->level(m)) continue;
+    if (m == refinement_->root()) --unobserved_;
+    m = seen.symbol;
   }
 }
 

@@ -1,10 +1,13 @@
 #include "eisp/planning/planner_options.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
 
 #include "eisp/input_error.h"
+#include "eisp/planning/planner.h"
+#include "eisp/policies/policy.h"
 
 namespace eisp {
 
@@ -26,6 +29,19 @@ const std::array<NumericOption, 6> kOptions = {{
      true},
 }};
 
+std::vector<std::string> service_rules() {
+  return {"value", "always"};
+}
+
+const std::array<ChoiceOption, 3> kChoices = {{
+    {"policy", "--policy", "who decides where to go (SPEC §7)", &PlannerOptions::policy, &policy_names},
+    {"backend", "--planner", "planner backend of the policies that plan", &PlannerOptions::backend, &planner_names},
+    {"service_rule", "--service-rule",
+     "eisp-adaptive: service a target when its reward is at least what its energy is worth to the plan (value), "
+     "or whenever affordable (always)",
+     &PlannerOptions::service_rule, &service_rules},
+}};
+
 std::string number(double v) {
   if (std::isinf(v)) return "inf";
   if (v == std::floor(v) && std::abs(v) < 1e17) return std::to_string(static_cast<long long>(v));
@@ -39,6 +55,21 @@ std::string number(double v) {
 
 std::span<const NumericOption> numeric_options() {
   return kOptions;
+}
+std::span<const ChoiceOption> choice_options() {
+  return kChoices;
+}
+
+std::string choice_list(const ChoiceOption& o, const std::string& separator) {
+  std::string out;
+  for (const auto& c : o.choices()) out += (out.empty() ? "" : separator) + c;
+  return out;
+}
+
+void check_choice(const ChoiceOption& o, const std::string& value, const std::string& path) {
+  const auto choices = o.choices();
+  if (std::find(choices.begin(), choices.end(), value) == choices.end())
+    throw InputError(path, "unknown " + std::string(o.key) + " \"" + value + "\" (" + choice_list(o, ", ") + ")");
 }
 
 std::string option_range(const NumericOption& o) {

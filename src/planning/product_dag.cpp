@@ -7,6 +7,14 @@
 namespace eisp {
 
 ProductDag ProductDag::build(const Grid& grid, CellId start, CellId goal, int energy) {
+  return build_from(grid, start, goal, energy, false);
+}
+
+ProductDag ProductDag::build_all(const Grid& grid, CellId start, CellId goal, int energy) {
+  return build_from(grid, start, goal, energy, true);
+}
+
+ProductDag ProductDag::build_from(const Grid& grid, CellId start, CellId goal, int energy, bool all_nodes) {
   ProductDag dag;
   dag.goal_ = goal;
   dag.max_energy_ = energy;
@@ -27,6 +35,13 @@ ProductDag ProductDag::build(const Grid& grid, CellId start, CellId goal, int en
   std::vector<std::vector<CellId>> bucket(static_cast<std::size_t>(energy + 1));
   bucket[energy].push_back(start);
   slot(start, energy) = 0;
+  if (all_nodes)
+    for (CellId x = 0; x < grid.size(); ++x)
+      for (int e = std::max(to_goal[x], 0); to_goal[x] >= 0 && e <= energy; ++e)
+        if (slot(x, e) == kNoNode) {
+          slot(x, e) = 0;
+          bucket[e].push_back(x);
+        }
   CellId nb[4];
   for (int e = energy; e >= 0; --e) {
     auto& level = bucket[e];
@@ -66,6 +81,7 @@ ProductDag ProductDag::build(const Grid& grid, CellId start, CellId goal, int en
     }
     dag.first_.push_back(static_cast<std::int32_t>(dag.succ_.size()));
   }
+  dag.source_ = slot(start, energy);
   return dag;
 }
 

@@ -18,17 +18,17 @@ RewardModel::RewardModel(const Scenario& scenario, double N) : scenario_(&scenar
   }
 }
 
-double RewardModel::unobserved_reward(int unobserved) const {
+double RewardModel::unobserved_reward(int unobserved, double N) const {
   const auto targets = scenario_->targets.size();
   if (unobserved == 0 || targets == 0) return 0.0;
-  return N_ * reward_sum_ / (static_cast<double>(unobserved) * static_cast<double>(targets));
+  return N * reward_sum_ / (static_cast<double>(unobserved) * static_cast<double>(targets));
 }
 
-std::vector<double> RewardModel::compute(const TrackingModel& knowledge,
-                                         const std::vector<std::uint8_t>& visited) const {
+std::vector<double> RewardModel::compute(const TrackingModel& knowledge, const std::vector<std::uint8_t>& visited,
+                                         double N) const {
   const Grid& grid = scenario_->grid;
   const double r_eps = scenario_->planner.exploration_reward;
-  const double r_unobserved = unobserved_reward(knowledge.unobserved_count());
+  const double r_unobserved = unobserved_reward(knowledge.unobserved_count(), N);
   std::vector<double> R(grid.size(), 0.0);
   for (CellId x = 0; x < grid.size(); ++x) {
     if (grid.blocked(x)) continue;

@@ -1,104 +1,169 @@
 #include "eisp/world/mission.h"
 
+#include <chrono>
 #include <stdexcept>
+
+#include "eisp/policies/eisp_policy.h"
 
 namespace eisp {
 
-Mission::Mission(const Scenario& scenario, const Environment* environment)
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::unique_ptr<Policy> or_scenario_policy(std::unique_ptr<Policy> policy, const Scenario& scenario) {
+  return policy ? std::move(policy) : make_policy(scenario);
+}
+
+// E and E_goal for every policy; the split's numbers when it has one.
+EnergySplit allocation_of(const Scenario& scenario, const Policy& policy) {
+  if (auto split = policy.split()) return *split;
+  EnergySplit a;
+  a.E = scenario.energy;
+  a.E_goal = scenario.grid.least_energy_from(scenario.start)[scenario.goal];
+  return a;
+}
+
+}  // namespace
+
+Mission::Mission(const Scenario& scenario, const Environment* environment, std::unique_ptr<Policy> policy)
     : scenario_(&scenario),
-      owned_environment_(environment ? Environment{} : Environment::realise(scenario)),
-      environment_(environment ? environment : &owned_environment_),
-      split_(EnergySplit::compute(scenario)),
-      dag_(ProductDag::build(scenario.grid, scenario.start, scenario.goal, split_.E_eps)),
-      knowledge_(scenario.grid, scenario.refinement),
-      reward_model_(scenario, split_.N),
-      node_(dag_.source()),
-      service_left_(split_.E_kappa),
-      visited_(scenario.grid.size(), 0),
-      serviced_(scenario.grid.size(), 0) {}
+      owned_environment_(environment ? std::nullopt : std::optional<Environment>(Environment::realise(scenario))),
+      environment_(environment ? environment : &*owned_environment_),
+      policy_(or_scenario_policy(std::move(policy), scenario)),
+      world_(scenario, policy_->split()),
+      allocation_(allocation_of(scenario, *policy_)),
+      sensor_(std::in_place, scenario.grid, scenario.refinement, *environment_) {}
+
+Mission::Mission(const Scenario& scenario, ExternalObservations, std::unique_ptr<Policy> policy)
+    : scenario_(&scenario),
+      policy_(or_scenario_policy(std::move(policy), scenario)),
+      world_(scenario, policy_->split()),
+      allocation_(allocation_of(scenario, *policy_)) {}
+
+const Environment& Mission::environment() const {
+  if (!environment_) throw std::logic_error("Mission::environment: observations come from the caller");
+  return *environment_;
+}
 
 std::optional<Service> Mission::arrive() {
-  const CellId x = cell();
-  visited_[x] = 1;
-  knowledge_.observe(x, *environment_);
-  // Alg. 1 lines 8-11: service the target here if it is new and affordable.
-  const int ti = scenario_->target_index(environment_->ground_truth(x));
-  if (ti < 0 || serviced_[x]) return std::nullopt;
-  const Target& target = scenario_->targets[ti];
-  if (target.service_energy > service_left_) return std::nullopt;
-  serviced_[x] = 1;
-  service_left_ -= target.service_energy;
-  summary_.service_reward += target.reward;
-  summary_.service_energy_used += target.service_energy;
-  ++summary_.targets_serviced;
-  return Service{target.symbol, target.reward};
+  if (!sensor_) throw std::logic_error("Mission::arrive: an external mission needs the caller's observation");
+  return arrive(sensor_->observe(world_.cell()));
+}
+
+std::optional<Service> Mission::arrive(const Observation& observation) {
+  world_.arrive(observation);
+  decide_ms_ = 0;
+  if (!world_.can_service()) return std::nullopt;
+  const auto start = std::chrono::steady_clock::now();
+  const bool wanted = policy_->service(world_);
+  decide_ms_ += ms_since(start);
+  if (!wanted) return std::nullopt;
+  return world_.service();
+}
+
+Decision Mission::decide() {
+  const auto start = std::chrono::steady_clock::now();
+  Decision d = policy_->decide(world_);
+  decide_ms_ += ms_since(start);
+  return d;
+}
+
+void Mission::move(CellId next) {
+  world_.move(next);
+}
+
+const PlanningPolicy& Mission::planning() const {
+  const auto* p = dynamic_cast<const PlanningPolicy*>(policy_.get());
+  if (!p) throw std::logic_error("the " + std::string(policy_->name()) + " policy does not plan coverage paths");
+  return *p;
+}
+
+PlanningPolicy& Mission::planning() {
+  return const_cast<PlanningPolicy&>(std::as_const(*this).planning());
 }
 
 std::vector<double> Mission::rewards() const {
-  return reward_model_.compute(knowledge_, visited_);
+  return planning().rewards(world_);
 }
 
 PlanRequest Mission::request(const std::vector<double>& rewards) const {
-  PlanRequest r;
-  r.grid = &scenario_->grid;
-  r.dag = &dag_;
-  r.source = node_;
-  r.rewards = rewards;
-  r.D = scenario_->refinement.depth();
-  r.lambda = scenario_->planner.lambda;
-  r.time_limit_s = scenario_->planner.time_limit_s;
-  r.node_limit = static_cast<std::int64_t>(scenario_->planner.node_limit);
-  if (!rest_of_plan_.empty() && rest_of_plan_.front() == node_) r.warm_start = rest_of_plan_;
-  return r;
+  return planning().request(world_, rewards);
+}
+
+ProductNode Mission::node() const {
+  const int e = world_.move_energy_left();
+  return dag().find(world_.cell(), e);
+}
+
+PlanResult Mission::plan() {
+  const auto start = std::chrono::steady_clock::now();
+  const auto R = rewards();
+  PlanResult p = planning().solve(request(R));
+  decide_ms_ += ms_since(start);
+  return p;
 }
 
 void Mission::advance(const PlanResult& plan) {
-  if (plan.path.size() < 2 || plan.path.front() != node_)
+  if (plan.path.size() < 2 || plan.path.front() != node())
     throw std::logic_error("Mission::advance: the plan does not start at the current node");
-  const ProductNode next = plan.path[1];
-  bool edge = false;
-  for (ProductNode w : dag_.successors(node_)) edge = edge || w == next;
-  if (!edge) throw std::logic_error("Mission::advance: the plan's first move is not an edge of the product DAG");
-  summary_.motion_energy_used += dag_.energy(node_) - dag_.energy(next);
-  ++summary_.moves;
-  node_ = next;
-  rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end());
+  planning().committed(plan);
+  world_.move(dag().cell(plan.path[1]));
+}
+
+StepRecord take_step(Mission& mission, bool keep_maps) {
+  StepRecord step;
+  step.cell = mission.cell();
+  step.serviced = mission.arrive();
+  step.t = mission.world().t();
+  step.motion_energy_left = mission.motion_energy_left();
+  step.service_energy_left = mission.service_energy_left();
+  step.energy_left = mission.energy_left();
+  if (keep_maps) step.knowledge = mission.knowledge().knowledge();
+  if (!mission.at_goal()) {
+    Decision d = mission.decide();
+    mission.move(d.next);
+    if (keep_maps) step.rewards = std::move(d.rewards);
+    step.plan = std::move(d.plan);
+    step.intended = std::move(d.intended);
+  }
+  step.decide_ms = mission.decide_ms();
+  return step;
+}
+
+MissionTrace run_mission(const Scenario& scenario, const MissionOptions& options, const Environment* environment,
+                         std::unique_ptr<Policy> policy) {
+  Mission mission(scenario, environment, std::move(policy));
+  MissionTrace trace;
+  trace.policy = mission.policy().name();
+  trace.policy_options = mission.policy().options();
+  trace.allocation = mission.allocation();
+  trace.pooled = !mission.policy().split().has_value();
+  trace.product = mission.policy().product_size();
+  trace.environment = mission.environment();
+  if (options.on_start) options.on_start(mission);
+  for (;;) {
+    StepRecord step = take_step(mission, options.keep_maps);
+    if (step.plan) trace.result.planning_ms += step.plan->solve_ms;
+    trace.result.decide_ms += step.decide_ms;
+    if (options.on_step) options.on_step(step);
+    const bool done = step.cell == scenario.goal;  // the goal ends the mission at its arrival
+    trace.steps.push_back(std::move(step));
+    if (done) break;
+  }
+  const double planning_ms = trace.result.planning_ms, decide_ms = trace.result.decide_ms;
+  trace.result = mission.summary();
+  trace.result.reached_goal = mission.at_goal();
+  trace.result.planning_ms = planning_ms;
+  trace.result.decide_ms = decide_ms;
+  return trace;
 }
 
 MissionTrace run_mission(const Scenario& scenario, Planner& planner, const MissionOptions& options,
                          const Environment* environment) {
-  Mission mission(scenario, environment);
-  MissionTrace trace;
-  trace.allocation = mission.allocation();
-  trace.product_nodes = mission.dag().node_count();
-  trace.product_edges = mission.dag().edge_count();
-  trace.environment = mission.environment();
-  double planning_ms = 0;
-  for (int t = 0;; ++t) {
-    StepRecord step;
-    step.t = t;
-    step.cell = mission.cell();
-    step.serviced = mission.arrive();
-    if (options.keep_maps) step.knowledge = mission.knowledge().knowledge();
-    const bool done = mission.at_goal();
-    if (!done) {
-      auto rewards = mission.rewards();
-      PlanResult plan = planner.solve(mission.request(rewards));
-      planning_ms += plan.solve_ms;
-      mission.advance(plan);
-      if (options.keep_maps) step.rewards = std::move(rewards);
-      step.plan = std::move(plan);
-    }
-    step.motion_energy_left = mission.motion_energy_left();
-    step.service_energy_left = mission.service_energy_left();
-    if (options.on_step) options.on_step(step);
-    trace.steps.push_back(std::move(step));
-    if (done) break;
-  }
-  trace.result = mission.summary();
-  trace.result.reached_goal = mission.at_goal();
-  trace.result.planning_ms = planning_ms;
-  return trace;
+  return run_mission(scenario, options, environment, std::make_unique<EispPolicy>(scenario, &planner));
 }
 
 }  // namespace eisp

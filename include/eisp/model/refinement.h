@@ -46,6 +46,8 @@ class Refinement {
   // Every node's distribution over ground symbols, indexed [m][ground index].
   const std::vector<double>& ground_distribution(SymbolId m) const { return dist_[static_cast<std::size_t>(m)]; }
   int ground_index(SymbolId ground) const;
+  // Whether `finer` is `coarser` or one of its descendants (a refinement of it).
+  bool refines(SymbolId finer, SymbolId coarser) const;
 
  private:
   int depth_ = 0;

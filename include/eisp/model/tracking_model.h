@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "eisp/model/environment.h"
 #include "eisp/model/grid.h"
+#include "eisp/model/observation.h"
 #include "eisp/model/refinement.h"
 
 namespace eisp {
@@ -13,9 +13,14 @@ class TrackingModel {
  public:
   TrackingModel(const Grid& grid, const Refinement& refinement);
 
-  // Observes every free cell within distance D of `robot`: a cell at distance u gets s_u when
-  // u < level(m(x)). Knowledge never coarsens.
-  void observe(CellId robot, const Environment& environment);
+  // Throws InputError naming the cell ("observation[r,c]") when a symbol contradicts the
+  // knowledge: it neither refines m(x) nor is refined by it (a coarser, consistent symbol is
+  // accepted and changes nothing). Cells, ranges and levels are checked where the Observation is
+  // made (observation_from_names).
+  void check(const Observation& observation) const;
+  // Applies a checked observation: a cell seen as s_u gets it when u < level(m(x)). Knowledge
+  // never coarsens.
+  void apply(const Observation& observation);
 
   SymbolId knowledge(CellId x) const { return knowledge_[x]; }
   bool observed(CellId x) const { return knowledge_[x] != refinement_->root(); }

@@ -1,23 +1,27 @@
-// The planner options, declared once (name, description, bounds, default). The scenario reader,
-// the command-line flags and docs/formats.md all use this one table (STYLE: one registry).
+// The planner and policy options, declared once (name, description, bounds or choices, default).
+// The scenario reader, the command-line flags, the Python keyword arguments and docs/formats.md
+// all use these tables (STYLE: one registry).
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace eisp {
 
 struct PlannerOptions {
-  double lambda = 0.5;                // sensing discount lambda^d (SPEC §3.4)
-  double exploration_reward = 0.1;    // r_eps (SPEC §3.3)
-  double seed = 1;                    // energy-split seed (an integer; double for the table)
-  double geometric_p = 0.5;           // Alg. 2 draw parameter
-  std::optional<int> service_energy;  // fixes E_kappa instead of drawing it
-  double time_limit_s = 10;           // wall clock per planning step
-  double node_limit = 1e12;           // search nodes per planning step (bnb)
-  std::string backend = "bnb";        // planner backend name
+  double lambda = 0.5;                 // sensing discount lambda^d (SPEC §3.4)
+  double exploration_reward = 0.1;     // r_eps (SPEC §3.3)
+  double seed = 1;                     // energy-split seed (an integer; double for the table)
+  double geometric_p = 0.5;            // Alg. 2 draw parameter
+  std::optional<int> service_energy;   // fixes E_kappa instead of drawing it
+  double time_limit_s = 10;            // wall clock per planning step
+  double node_limit = 1e12;            // search nodes per planning step (bnb)
+  std::string backend = "bnb";         // planner backend name
+  std::string policy = "eisp";         // who decides (SPEC §7)
+  std::string service_rule = "value";  // eisp-adaptive's service rule
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }
 };
@@ -34,7 +38,21 @@ struct NumericOption {
   bool whole_number;  // must be an integer value
 };
 
+// One option whose value is a name out of a list: JSON key inside "planner", CLI flag as above.
+struct ChoiceOption {
+  const char* key;
+  const char* flag;  // the CLI flag, e.g. "--planner" for key "backend"
+  const char* description;
+  std::string PlannerOptions::*field;
+  std::vector<std::string> (*choices)();
+};
+
 std::span<const NumericOption> numeric_options();
+std::span<const ChoiceOption> choice_options();
+// Throws InputError(path) unless `value` is one of the option's choices.
+void check_choice(const ChoiceOption& option, const std::string& value, const std::string& path);
+// The choices joined by `separator`, e.g. "bnb|milp|brute".
+std::string choice_list(const ChoiceOption& option, const std::string& separator = "|");
 // Throws InputError("planner.<key>") when `value` is outside the option's range.
 void check_option(const NumericOption& option, double value, const std::string& path);
 // The option's CLI flag, e.g. "--time-limit-s".

@@ -19,10 +19,14 @@ class ProductDag {
  public:
   // Throws InputError if the goal cannot be reached from (start, energy).
   static ProductDag build(const Grid& grid, CellId start, CellId goal, int energy);
+  // Every (x, e) with the least energy from x to the goal <= e <= energy, whether or not the
+  // start reaches it by moves (SPEC §7, eisp-adaptive: a service lowers e without a move).
+  // source() is then (start, energy).
+  static ProductDag build_all(const Grid& grid, CellId start, CellId goal, int energy);
 
   int node_count() const { return static_cast<int>(cell_.size()); }
   int edge_count() const { return static_cast<int>(succ_.size()); }
-  ProductNode source() const { return 0; }
+  ProductNode source() const { return source_; }
   CellId goal() const { return goal_; }
   int max_energy() const { return max_energy_; }
 
@@ -44,7 +48,10 @@ class ProductDag {
   static double estimate_bytes(const Grid& grid, int energy);
 
  private:
+  static ProductDag build_from(const Grid& grid, CellId start, CellId goal, int energy, bool all_nodes);
+
   CellId goal_ = kNoCell;
+  ProductNode source_ = 0;
   int max_energy_ = 0;
   int cells_ = 0;
   std::vector<CellId> cell_;

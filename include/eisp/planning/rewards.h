@@ -16,14 +16,19 @@ class RewardModel {
 
   // R(x) for every cell (0 for blocked cells). visited[x] != 0 for cells of the robot's path so
   // far, the current cell included.
-  std::vector<double> compute(const TrackingModel& knowledge, const std::vector<std::uint8_t>& visited) const;
+  std::vector<double> compute(const TrackingModel& knowledge, const std::vector<std::uint8_t>& visited) const {
+    return compute(knowledge, visited, N_);
+  }
+  // The same with another N (eisp-adaptive recomputes it from the energy left, SPEC §7).
+  std::vector<double> compute(const TrackingModel& knowledge, const std::vector<std::uint8_t>& visited, double N) const;
 
   // sum_l P(l | m) r(l) over the targets l below m.
   double expected_target_reward(SymbolId m) const { return expected_[m]; }
   // Whether some target is a descendant of m (L_m non-empty).
   bool may_hold_target(SymbolId m) const { return may_hold_[m] != 0; }
   // The reward of an unobserved cell when `unobserved` free cells are unobserved.
-  double unobserved_reward(int unobserved) const;
+  double unobserved_reward(int unobserved) const { return unobserved_reward(unobserved, N_); }
+  double unobserved_reward(int unobserved, double N) const;
 
  private:
   const Scenario* scenario_;

@@ -1,0 +1,53 @@
+// EISP without the offline split (SPEC §7 "eisp-adaptive"): one energy pool; each step plans the
+// coverage problem of SPEC §3.3-3.4 from the robot's cell and its whole energy left, on a product
+// DAG of every (x, e) from which the goal is reachable, with N = (energy left - least energy to
+// the goal) / min_l e(l). Service rules: "always" (whenever the pool affords it) or "value"
+// (when r(l) >= J*(e) - J*(e - e(l)), both optima solved exactly).
+#pragma once
+
+#include <memory>
+
+#include "eisp/planning/product_dag.h"
+#include "eisp/planning/rewards.h"
+#include "eisp/policies/policy.h"
+
+namespace eisp {
+
+class EispAdaptivePolicy final : public PlanningPolicy {
+ public:
+  explicit EispAdaptivePolicy(const Scenario& scenario);
+
+  std::string_view name() const override { return "eisp-adaptive"; }
+  nlohmann::json options() const override;
+  std::optional<std::pair<int, int>> product_size() const override {
+    return std::pair{dag_.node_count(), dag_.edge_count()};
+  }
+  bool service(const World& world) override;
+  Decision decide(const World& world) override;
+
+  std::vector<double> rewards(const World& world) const override;
+  PlanRequest request(const World& world, const std::vector<double>& rewards) const override;
+  const ProductDag& dag() const override { return dag_; }
+  PlanResult solve(const PlanRequest& request) override { return planner_->solve(request); }
+  void committed(const PlanResult& plan) override;
+
+ private:
+  // R(x) and the optimum from the robot's cell with `energy` left.
+  struct Solved {
+    int t = -1;
+    int energy = -1;
+    std::vector<double> rewards;
+    PlanResult plan;
+  };
+  Solved solve_at(const World& world, int energy);
+
+  const Scenario* scenario_;
+  ProductDag dag_;
+  RewardModel reward_model_;
+  std::unique_ptr<Planner> planner_;
+  bool value_rule_;
+  std::vector<ProductNode> rest_of_plan_;
+  std::vector<Solved> solved_;  // this step's optima, reused by decide()
+};
+
+}  // namespace eisp
