@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and
 # runs it there. The eisp binary that the end-to-end tests run is sanitized
-# too. Browser and rendering tests, benchmarks and the CBC-heavy suites (oracle, evaluation,
+# too. Browser, SLURM and rendering tests, benchmarks and the CBC-heavy suites (oracle, evaluation,
 # milp: their time is spent inside CBC, which is not instrumented) are left out to keep this
 # within a few minutes on two cores; the milp backend is still exercised by the contract and
 # safety suites.
@@ -17,4 +17,4 @@ cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # Tests of targets not built here are registered as *_NOT_BUILT placeholders: skip those.
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser"
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster"

@@ -36,3 +36,8 @@ add_test(NAME replay_browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_browser_test.sh $<TARGET_FILE:eisp_cli>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/trace_small.json ${CMAKE_CURRENT_BINARY_DIR}/browser 16 4)
 set_tests_properties(replay_browser PROPERTIES TIMEOUT 300)
+# Cluster runs (SPEC §9) on a real single-node SLURM that the test starts and stops (as root).
+add_test(NAME slurm_cluster
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cluster_test.sh $<TARGET_FILE:eisp_cli>
+          ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300)
