@@ -8,7 +8,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # The `eisp evaluate` options of every run below.
-EVAL_OPTS=(--cases "$here/cases.json" --scenarios 3)
+EVAL_OPTS=(--cases "$here/cases.json" --scenarios 3 --policies eisp,eisp-adaptive,greedy)
 
 eisp=$(realpath "$1") work=$(realpath -m "$2")
 slurm="$here/../../scripts/slurm"
@@ -47,7 +47,8 @@ for i in 1 2 3 4; do
     fail "shard-$i.log does not show \`eisp evaluate --shard $i/4 --jobs 1\` run by SLURM"
 done
 rows=$(grep -c '"case":' "$work/ok/results.json")
-[ "$rows" -eq 6 ] || fail "merged results.json holds $rows scenario rows, want 2 cases x 3 scenarios"
+# A row per (scenario, policy): 2 cases x 3 scenarios x 3 policies.
+[ "$rows" -eq 18 ] || fail "merged results.json holds $rows rows, want 2 cases x 3 scenarios x 3 policies"
 
 # Shard 3 fails: the merge never runs, the output names shard 3 and how to re-run it.
 cpus=$(($(nproc) >= 2 ? 2 : 1))
