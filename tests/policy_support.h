@@ -17,8 +17,12 @@ namespace eisp::test {
 // per level, each with one or two children on the level below.
 inline nlohmann::json random_refinement(int D, std::mt19937& rng) {
   auto coin = [&] { return std::uniform_int_distribution<int>(0, 1)(rng) == 1; };
-  auto name = [](int level, int k) { return level == 0 ? std::string(k == 0 ? "Fossil" : k == 1 ? "Biomarker" : "No_Sample")
-                                                       : "S" + std::to_string(level) + "_" + std::to_string(k); };
+  auto name = [](int level, int k) {
+    return level == 0 ? std::string(k == 0   ? "Fossil"
+                                    : k == 1 ? "Biomarker"
+                                             : "No_Sample")
+                      : "S" + std::to_string(level) + "_" + std::to_string(k);
+  };
   nlohmann::json levels = nlohmann::json::object();
   const int width = 2;
   nlohmann::json root = nlohmann::json::object();
@@ -91,7 +95,8 @@ inline Scenario random_world(std::uint64_t seed) {
         {"goal", {goal / cols, goal % cols}},
         {"energy", std::max(1, to_goal + (tight ? pick(3) : 3 + pick(10)))},
         {"refinement", random_refinement(D, rng)},
-        {"targets", {{"Fossil", {{"reward", 8}, {"service_energy", 3}}}, {"Biomarker", {{"reward", 6}, {"service_energy", 2}}}}},
+        {"targets",
+         {{"Fossil", {{"reward", 8}, {"service_energy", 3}}}, {"Biomarker", {{"reward", 6}, {"service_energy", 2}}}}},
         {"environment", {{"seed", seed * 7 + 1}, {"cells", cells}}},
         {"planner", {{"seed", seed}, {"lambda", pick(2) ? 0.5 : 0.8}}}};
     return scenario_from_json(doc);

@@ -95,9 +95,15 @@ class WrongPolicy final : public Policy {
     const Grid& g = world.grid();
     Decision d;
     switch (ask_) {
-      case Ask::blocked: d.next = g.id(0, 1); break;  // blocked in the world below
-      case Ask::jump: d.next = g.id(2, 0); break;     // two rows down
-      case Ask::out_of_energy: d.next = g.id(1, 0); break;  // away from the goal, with nothing to spare
+      case Ask::blocked:
+        d.next = g.id(0, 1);
+        break;  // blocked in the world below
+      case Ask::jump:
+        d.next = g.id(2, 0);
+        break;  // two rows down
+      case Ask::out_of_energy:
+        d.next = g.id(1, 0);
+        break;  // away from the goal, with nothing to spare
     }
     return d;
   }
@@ -164,11 +170,11 @@ TEST(World, RefusesAForbiddenServiceWithAnException) {
 // Pebble (r 6, e 3), goal [0,2], E = 6: every free cell is seen from the start (so no unobserved
 // reward, whose N would change with the energy), the direct way is 2 moves and the way round by
 // [1,0] and [1,1] is 4. From the start, [1,0] is seen at distance 1 as Fossil_Site, which is a
-// Fossil (r 20, e 2) for sure; or as Plain (No_Sample).
+// Fossil (r 20, e 2) for sure; or as Plain (No_Sample). The plan keeps no energy in reserve.
 Scenario pebble_world(bool fossil) {
   json cells = json::array({{{"cell", {0, 0}}, {"symbol", "Pebble"}}});
-  cells.push_back({{"cell", {1, 0}}, {"chain", fossil ? json{"Site", "Fossil_Site", "Fossil"}
-                                                      : json{"Flat", "Plain", "No_Sample"}}});
+  cells.push_back({{"cell", {1, 0}},
+                   {"chain", fossil ? json{"Site", "Fossil_Site", "Fossil"} : json{"Flat", "Plain", "No_Sample"}}});
   json doc = {
       {"grid", {{"rows", 2}, {"cols", 3}, {"blocked", {{1, 2}}}, {"cost", nullptr}}},
       {"start", {0, 0}},
@@ -178,10 +184,14 @@ Scenario pebble_world(bool fossil) {
        {{"root", {{"Site", 0.5}, {"Flat", 0.5}}},
         {"levels",
          {{"2", {{"Site", {{"Fossil_Site", 0.5}, {"Pebble_Site", 0.5}}}, {"Flat", {{"Plain", 1.0}}}}},
-          {"1", {{"Fossil_Site", {{"Fossil", 1.0}}}, {"Pebble_Site", {{"Pebble", 1.0}}}, {"Plain", {{"No_Sample", 1.0}}}}}}}}},
-      {"targets", {{"Fossil", {{"reward", 20}, {"service_energy", 2}}}, {"Pebble", {{"reward", 6}, {"service_energy", 3}}}}},
+          {"1",
+           {{"Fossil_Site", {{"Fossil", 1.0}}},
+            {"Pebble_Site", {{"Pebble", 1.0}}},
+            {"Plain", {{"No_Sample", 1.0}}}}}}}}},
+      {"targets",
+       {{"Fossil", {{"reward", 20}, {"service_energy", 2}}}, {"Pebble", {{"reward", 6}, {"service_energy", 3}}}}},
       {"environment", {{"seed", 3}, {"cells", cells}}},
-      {"planner", {{"policy", "eisp-adaptive"}}}};
+      {"planner", {{"policy", "eisp-adaptive"}, {"service_rule", "value"}, {"reserve_services", 0}}}};
   return scenario_from_json(doc);
 }
 

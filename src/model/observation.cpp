@@ -15,8 +15,8 @@ Observation observation_from_names(const Grid& grid, const Refinement& refinemen
     if (grid.blocked(x)) throw InputError(path, "the cell is blocked: it carries no symbol");
     const int u = grid.manhattan(x, robot);
     if (u > refinement.depth())
-      throw InputError(path, "the cell is at distance " + std::to_string(u) + " from the robot, beyond the range D = " +
-                                 std::to_string(refinement.depth()));
+      throw InputError(path, "the cell is at distance " + std::to_string(u) +
+                                 " from the robot, beyond the range D = " + std::to_string(refinement.depth()));
     if (given[x]) throw InputError(path, "the cell is given twice");
     given[x] = 1;
     const auto symbol = refinement.find(u, name);

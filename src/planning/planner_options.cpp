@@ -13,7 +13,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 6> kOptions = {{
+const std::array<NumericOption, 7> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -27,18 +27,22 @@ const std::array<NumericOption, 6> kOptions = {{
      true, false},
     {"node_limit", "search-node limit of one planning step (bnb)", &PlannerOptions::node_limit, 1.0, true, 1e15, true,
      true},
+    {"reserve_services",
+     "eisp-adaptive: the coverage plan leaves energy for this many of the cheapest services unspent (while there "
+     "is that much to spare)",
+     &PlannerOptions::reserve_services, 0.0, true, 1000.0, true, true},
 }};
 
 std::vector<std::string> service_rules() {
-  return {"value", "always"};
+  return {"always", "value"};
 }
 
 const std::array<ChoiceOption, 3> kChoices = {{
     {"policy", "--policy", "who decides where to go (SPEC §7)", &PlannerOptions::policy, &policy_names},
     {"backend", "--planner", "planner backend of the policies that plan", &PlannerOptions::backend, &planner_names},
     {"service_rule", "--service-rule",
-     "eisp-adaptive: service a target when its reward is at least what its energy is worth to the plan (value), "
-     "or whenever affordable (always)",
+     "eisp-adaptive: service whenever the pool affords it (always), or when the reward is at least what its energy is "
+     "worth to the coverage plan (value)",
      &PlannerOptions::service_rule, &service_rules},
 }};
 

@@ -1,5 +1,7 @@
 #include "eisp/policies/eisp_adaptive_policy.h"
 
+#include <algorithm>
+
 #include "eisp/policies/eisp_policy.h"
 
 namespace eisp {
@@ -9,12 +11,18 @@ EispAdaptivePolicy::EispAdaptivePolicy(const Scenario& scenario)
       dag_(ProductDag::build_all(scenario.grid, scenario.start, scenario.goal, scenario.energy)),
       reward_model_(scenario, 0.0),
       planner_(make_planner(scenario.planner.backend)),
-      value_rule_(scenario.planner.service_rule == "value") {}
+      value_rule_(scenario.planner.service_rule == "value"),
+      reserve_(static_cast<int>(scenario.planner.reserve_services * scenario.min_service_energy())) {}
+
+int EispAdaptivePolicy::planning_energy(const World& world, int energy) const {
+  const int spare = energy - world.energy_to_goal()[world.cell()];
+  return energy - std::min(std::max(spare, 0), reserve_);
+}
 
 nlohmann::json EispAdaptivePolicy::options() const {
   const PlannerOptions& o = scenario_->planner;
-  return {{"planner", o.backend},   {"service_rule", o.service_rule}, {"lambda", o.lambda},
-          {"exploration_reward", o.exploration_reward}, {"time_limit_s", o.time_limit_s}};
+  return {{"planner", o.backend}, {"reserve_services", o.reserve_services},     {"service_rule", o.service_rule},
+          {"lambda", o.lambda},   {"exploration_reward", o.exploration_reward}, {"time_limit_s", o.time_limit_s}};
 }
 
 // The unobserved reward's N (SPEC §7): the targets the spare energy could still service.
@@ -29,7 +37,8 @@ std::vector<double> EispAdaptivePolicy::rewards(const World& world) const {
 }
 
 PlanRequest EispAdaptivePolicy::request(const World& world, const std::vector<double>& rewards) const {
-  return planning_request(*scenario_, dag_, dag_.find(world.cell(), world.energy_left()), rewards, rest_of_plan_);
+  return planning_request(*scenario_, dag_, dag_.find(world.cell(), planning_energy(world, world.energy_left())),
+                          rewards, rest_of_plan_);
 }
 
 void EispAdaptivePolicy::committed(const PlanResult& plan) {
@@ -43,7 +52,8 @@ EispAdaptivePolicy::Solved EispAdaptivePolicy::solve_at(const World& world, int 
   s.t = world.t();
   s.energy = energy;
   s.rewards = reward_model_.compute(world.knowledge(), world.visited(), spare_targets(*scenario_, world, energy));
-  s.plan = solve(planning_request(*scenario_, dag_, dag_.find(world.cell(), energy), s.rewards, rest_of_plan_));
+  s.plan = solve(planning_request(*scenario_, dag_, dag_.find(world.cell(), planning_energy(world, energy)), s.rewards,
+                                  rest_of_plan_));
   solved_.push_back(s);
   return s;
 }

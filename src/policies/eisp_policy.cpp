@@ -41,8 +41,10 @@ EispPolicy::EispPolicy(const Scenario& scenario, Planner* planner)
 
 nlohmann::json EispPolicy::options() const {
   const PlannerOptions& o = scenario_->planner;
-  nlohmann::json j = {{"planner", std::string(planner_->name())},         {"lambda", o.lambda},
-                      {"exploration_reward", o.exploration_reward}, {"seed", o.seed_value()},
+  nlohmann::json j = {{"planner", std::string(planner_->name())},
+                      {"lambda", o.lambda},
+                      {"exploration_reward", o.exploration_reward},
+                      {"seed", o.seed_value()},
                       {"time_limit_s", o.time_limit_s}};
   if (o.service_energy)
     j["service_energy"] = *o.service_energy;
@@ -53,7 +55,9 @@ nlohmann::json EispPolicy::options() const {
 
 // Alg. 1 lines 8-11: a new target is serviced whenever E_kappa affords it, which is what the
 // world allows under the split.
-bool EispPolicy::service(const World&) { return true; }
+bool EispPolicy::service(const World&) {
+  return true;
+}
 
 std::vector<double> EispPolicy::rewards(const World& world) const {
   return reward_model_.compute(world.knowledge(), world.visited());
@@ -64,7 +68,9 @@ PlanRequest EispPolicy::request(const World& world, const std::vector<double>& r
                           rest_of_plan_);
 }
 
-void EispPolicy::committed(const PlanResult& plan) { rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end()); }
+void EispPolicy::committed(const PlanResult& plan) {
+  rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end());
+}
 
 Decision EispPolicy::decide(const World& world) {
   std::vector<double> R = rewards(world);

@@ -7,7 +7,9 @@
 
 namespace eisp {
 
-std::vector<std::string> policy_names() { return {"eisp", "eisp-adaptive", "greedy"}; }
+std::vector<std::string> policy_names() {
+  return {"eisp", "eisp-adaptive", "greedy"};
+}
 
 std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario) {
   if (name == "eisp") return std::make_unique<EispPolicy>(scenario);
@@ -18,6 +20,8 @@ std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scena
   throw InputError("policy", "unknown policy \"" + std::string(name) + "\" (" + names + ")");
 }
 
-std::unique_ptr<Policy> make_policy(const Scenario& scenario) { return make_policy(scenario.planner.policy, scenario); }
+std::unique_ptr<Policy> make_policy(const Scenario& scenario) {
+  return make_policy(scenario.planner.policy, scenario);
+}
 
 }  // namespace eisp

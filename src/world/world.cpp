@@ -13,8 +13,8 @@ World::World(const Scenario& scenario, std::optional<EnergySplit> split)
       visited_(scenario.grid.size(), 0),
       serviced_(scenario.grid.size(), 0) {
   if (to_goal_[scenario.start] < 0 || move_energy_left() < to_goal_[scenario.start])
-    throw InputError("energy", "the goal cannot be reached from the start with motion energy " +
-                                   std::to_string(move_energy_left()));
+    throw InputError(
+        "energy", "the goal cannot be reached from the start with motion energy " + std::to_string(move_energy_left()));
 }
 
 void World::refuse(const std::string& what) const {
@@ -33,7 +33,9 @@ std::optional<int> World::service_energy_left() const {
   return split_->E_kappa - summary_.service_energy_used;
 }
 
-int World::move_energy_left() const { return split_ ? *motion_energy_left() : energy_left(); }
+int World::move_energy_left() const {
+  return split_ ? *motion_energy_left() : energy_left();
+}
 
 void World::arrive(const Observation& observation) {
   if (arrived_) refuse("a second arrival without a move");
@@ -62,10 +64,10 @@ bool World::can_service() const {
 Service World::service() {
   if (!can_service()) {
     const int ti = target_here();
-    refuse(ti < 0              ? "no target here to service"
-           : !arrived_         ? "a service away from an arrival"
-           : serviced_[cell_]  ? "this target was serviced already"
-                               : "the service energy is not affordable (the goal must stay reachable)");
+    refuse(ti < 0             ? "no target here to service"
+           : !arrived_        ? "a service away from an arrival"
+           : serviced_[cell_] ? "this target was serviced already"
+                              : "the service energy is not affordable (the goal must stay reachable)");
   }
   const Target& target = scenario_->targets[static_cast<std::size_t>(target_here())];
   serviced_[cell_] = 1;
@@ -85,10 +87,10 @@ bool World::can_move(CellId next) const {
 void World::move(CellId next) {
   if (!can_move(next)) {
     const bool bad_cell = next < 0 || next >= grid().size();
-    refuse(!arrived_   ? "a move before the arrival was observed"
-           : at_goal() ? "a move from the goal (the mission has ended)"
-           : bad_cell  ? "a move outside the grid"
-           : grid().blocked(next)              ? "a move into a blocked cell"
+    refuse(!arrived_                            ? "a move before the arrival was observed"
+           : at_goal()                          ? "a move from the goal (the mission has ended)"
+           : bad_cell                           ? "a move outside the grid"
+           : grid().blocked(next)               ? "a move into a blocked cell"
            : grid().manhattan(cell_, next) != 1 ? "a move that is not one N/E/S/W step"
                                                 : "a move after which the goal is out of reach");
   }

@@ -12,16 +12,17 @@
 namespace eisp {
 
 struct PlannerOptions {
-  double lambda = 0.5;                 // sensing discount lambda^d (SPEC §3.4)
-  double exploration_reward = 0.1;     // r_eps (SPEC §3.3)
-  double seed = 1;                     // energy-split seed (an integer; double for the table)
-  double geometric_p = 0.5;            // Alg. 2 draw parameter
-  std::optional<int> service_energy;   // fixes E_kappa instead of drawing it
-  double time_limit_s = 10;            // wall clock per planning step
-  double node_limit = 1e12;            // search nodes per planning step (bnb)
-  std::string backend = "bnb";         // planner backend name
-  std::string policy = "eisp";         // who decides (SPEC §7)
-  std::string service_rule = "value";  // eisp-adaptive's service rule
+  double lambda = 0.5;                  // sensing discount lambda^d (SPEC §3.4)
+  double exploration_reward = 0.1;      // r_eps (SPEC §3.3)
+  double seed = 1;                      // energy-split seed (an integer; double for the table)
+  double geometric_p = 0.5;             // Alg. 2 draw parameter
+  std::optional<int> service_energy;    // fixes E_kappa instead of drawing it
+  double time_limit_s = 10;             // wall clock per planning step
+  double node_limit = 1e12;             // search nodes per planning step (bnb)
+  double reserve_services = 1;          // eisp-adaptive: cheapest services the plan's moves leave energy for
+  std::string backend = "bnb";          // planner backend name
+  std::string policy = "eisp";          // who decides (SPEC §7)
+  std::string service_rule = "always";  // eisp-adaptive's service rule (docs/policies.md)
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }
 };

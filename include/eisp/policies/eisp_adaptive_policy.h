@@ -1,8 +1,10 @@
 // EISP without the offline split (SPEC §7 "eisp-adaptive"): one energy pool; each step plans the
 // coverage problem of SPEC §3.3-3.4 from the robot's cell and its whole energy left, on a product
 // DAG of every (x, e) from which the goal is reachable, with N = (energy left - least energy to
-// the goal) / min_l e(l). Service rules: "always" (whenever the pool affords it) or "value"
-// (when r(l) >= J*(e) - J*(e - e(l)), both optima solved exactly).
+// the goal) / min_l e(l). The plan's moves leave `reserve_services` x min_l e(l) of the spare
+// energy unspent, so that a target found late can still be serviced. Service rules: "always"
+// (whenever the pool affords it, the default) or "value" (when r(l) >= J*(e) - J*(e - e(l)),
+// both optima solved exactly); docs/policies.md measures both.
 #pragma once
 
 #include <memory>
@@ -40,12 +42,15 @@ class EispAdaptivePolicy final : public PlanningPolicy {
     PlanResult plan;
   };
   Solved solve_at(const World& world, int energy);
+  // The energy the plan's moves may use: all that is left but the reserve for services.
+  int planning_energy(const World& world, int energy) const;
 
   const Scenario* scenario_;
   ProductDag dag_;
   RewardModel reward_model_;
   std::unique_ptr<Planner> planner_;
   bool value_rule_;
+  int reserve_;
   std::vector<ProductNode> rest_of_plan_;
   std::vector<Solved> solved_;  // this step's optima, reused by decide()
 };
