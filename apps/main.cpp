@@ -7,6 +7,7 @@
 
 #include "commands/commands.h"
 #include "eisp/input_error.h"
+#include "eisp/utf8_text.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
     std::cerr << "eisp: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "eisp: internal error: " << e.what() << "\n";
+    std::cerr << "eisp: internal error: " << eisp::utf8::escape_for_terminal(e.what()) << "\n";
     return 1;
   }
   return 0;

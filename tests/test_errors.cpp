@@ -3,13 +3,18 @@
 // behind. The table is the one source of truth: this test reads it, so the two cannot disagree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "cli_support.h"
+#include "eisp/input_error.h"
+#include "eisp/io/scenario_io.h"
+#include "eisp/utf8_text.h"
 
 namespace eisp {
 namespace {
@@ -84,6 +89,16 @@ std::vector<std::string> files_in(const fs::path& dir) {
   return names;
 }
 
+// Bytes below 0x20 and DEL in text, not counting one newline that ends it.
+int control_bytes_before_the_end(const std::string& text) {
+  int n = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if ((b < 0x20 || b == 0x7F) && !(i + 1 == text.size() && b == '\n')) ++n;
+  }
+  return n;
+}
+
 std::string test_name(const testing::TestParamInfo<ErrorRow>& info) {
   std::string name = info.param.file == "." ? "directory" : info.param.file.substr(0, info.param.file.find('.'));
   if (!info.param.args.empty()) name += "_flag" + std::to_string(info.index);
@@ -109,8 +124,10 @@ TEST_P(ErrorTable, GivesTheMessageAndExitCodeAndNoTrace) {
   } else {
     EXPECT_EQ(r.err, expected + "\n");
   }
-  // One message: a single line on stderr.
+  // One message: a single line on stderr, and no control byte (C0 or DEL) but its final newline,
+  // whatever the input held (the name rows hold ESC, BEL, CSI, DEL and a stray 0xFF).
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(control_bytes_before_the_end(r.err), 0) << r.err;
   // Neither the trace nor its temporary file was written.
   EXPECT_TRUE(files_in(dir).empty()) << files_in(dir).front();
   fs::remove_all(dir);
@@ -141,6 +158,83 @@ TEST(ErrorTableFiles, TheBaseScenarioIsValid) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("reached the goal"), std::string::npos) << r.out;
+}
+
+// A name may hold printable Unicode and layout characters such as U+202E (right-to-left
+// override), which would reorder the terminal line around it: the step table prints it escaped.
+TEST(TerminalNames, TheStepTablePrintsInvisibleLayoutCharactersEscaped) {
+  const fs::path dir = scratch_dir("layout");
+  std::string text = test::read_text(kBad + "/base.json");
+  const std::string from = "\"Fossil\"", to = "\"Fossil\\u202ex\"";
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  const fs::path scenario = dir / "layout.json";
+  std::ofstream(scenario) << text;
+  const auto r = test::run_eisp("run " + quoted(scenario.string()) + " --service-energy 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // With E_kappa = 3 the mission services the Fossil given at [0, 2] on its way.
+  EXPECT_NE(r.out.find("Fossil\\u202ex +8"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\u202e"), std::string::npos) << "a raw U+202E reached the terminal";
+  fs::remove_all(dir);
+}
+
+TEST(TerminalNames, EscapingWritesEveryControlAndStrayByteAsAnEscape) {
+  using utf8::escape_for_terminal;
+  EXPECT_EQ(escape_for_terminal("Rock"), "Rock");
+  EXPECT_EQ(escape_for_terminal("pH<7 & \"x\" \u00e9 \U0001F996"), "pH<7 & \"x\" \u00e9 \U0001F996");
+  EXPECT_EQ(escape_for_terminal("a\x1b]0;t\x07"
+                                "b"),
+            "a\\u001b]0;t\\u0007b");
+  EXPECT_EQ(escape_for_terminal(std::string("\0\n\t\x7f", 4)), "\\u0000\\u000a\\u0009\\u007f");
+  EXPECT_EQ(escape_for_terminal("\u009b31m\u202e\u2028"), "\\u009b31m\\u202e\\u2028");
+  // Not UTF-8: a stray continuation byte, a truncated sequence, an overlong '/', a surrogate.
+  EXPECT_EQ(escape_for_terminal("\x80|\xe2\x82|\xc0\xaf|\xed\xa0\x80"), "\\x80|\\xe2\\x82|\\xc0\\xaf|\\xed\\xa0\\x80");
+  EXPECT_EQ(escape_for_terminal("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");  // above U+10FFFF
+  // Once is enough: the output is printable ASCII or valid UTF-8 without controls.
+  const std::string once = escape_for_terminal("\x1b[2J\xff\u0085");
+  EXPECT_EQ(escape_for_terminal(once), once);
+  const InputError e("refinement.root.a\x1b", "name \"a\x1b\"");
+  EXPECT_EQ(std::string(e.what()), "refinement.root.a\\u001b: name \"a\\u001b\"");
+  EXPECT_EQ(e.path(), "refinement.root.a\\u001b");
+}
+
+// What a name may hold (SPEC §5 scenario file; docs/errors.md): up to 64 code points of
+// printable Unicode, '<', '&' and quotes included; not valid UTF-8 is refused even when the
+// document was built in C++ (the JSON reader refuses it in files).
+TEST(TerminalNames, NamesAreCheckedByCodePointsAndValidUtf8) {
+  const nlohmann::json base = nlohmann::json::parse(test::read_text(kBad + "/base.json"));
+  auto with_target = [&](const std::string& name) {
+    std::string text = base.dump();
+    const std::string from = "\"Fossil\"", to = nlohmann::json(name).dump();
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+    return nlohmann::json::parse(text);
+  };
+  std::string dinos;
+  for (int i = 0; i < 64; ++i) dinos += "\U0001F996";  // 64 code points, 256 bytes
+  for (const std::string& fine : {std::string("pH<7"), std::string("Fish &amp; \"Chips\" 'n'"), dinos}) {
+    const Scenario s = scenario_from_json(with_target(fine));
+    EXPECT_TRUE(std::any_of(s.targets.begin(), s.targets.end(), [&](const Target& t) { return t.symbol == fine; }))
+        << fine;
+  }
+  try {
+    scenario_from_json(with_target(dinos + "\U0001F996"));
+    ADD_FAILURE() << "65 code points accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "refinement.levels.1.Rock");
+    EXPECT_NE(std::string(e.what()).find("has 65 characters (Unicode code points), more than 64"), std::string::npos);
+  }
+  nlohmann::json bad = base;
+  bad["refinement"]["root"]
+     ["R\xff"
+      "ck"] = 0.5;
+  bad["refinement"]["root"].erase("Rock");
+  try {
+    scenario_from_json(bad);
+    ADD_FAILURE() << "invalid UTF-8 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "refinement.root: a child's name \"R\\xffck\" is not valid UTF-8");
+  }
 }
 
 TEST(ExitCodes, FailingRunLeavesAnExistingTraceUntouched) {

@@ -9,6 +9,7 @@
 #include "eisp/evaluation/oracle.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/model/environment.h"
+#include "eisp/utf8_text.h"
 
 namespace eisp::cli {
 
@@ -59,8 +60,8 @@ void print_text(const Scenario& s, const OracleResult& r) {
               r.service_energy);
   for (const auto& sv : r.serviced) {
     const Target& t = s.targets[static_cast<std::size_t>(sv.target)];
-    std::printf("  service %s at %s (step %d): reward %g, energy %d\n", t.symbol.c_str(), text(sv.cell).c_str(),
-                sv.step, t.reward, t.service_energy);
+    std::printf("  service %s at %s (step %d): reward %g, energy %d\n", utf8::escape_for_terminal(t.symbol).c_str(),
+                text(sv.cell).c_str(), sv.step, t.reward, t.service_energy);
   }
   std::printf("path (%zu moves): %s\n", r.path.size() - 1, path.c_str());
 }

@@ -8,6 +8,7 @@
 #include "eisp/io/atomic_file.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/io/trace_io.h"
+#include "eisp/utf8_text.h"
 #include "eisp/world/mission.h"
 
 namespace eisp::cli {
@@ -26,8 +27,10 @@ std::string cell_text(const Grid& g, CellId x) {
 }
 
 void print_step(const Scenario& s, const StepRecord& step) {
-  const std::string serviced =
-      step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
+  // Names come from the scenario file: printed escaped, so none reaches the terminal raw.
+  const std::string serviced = step.serviced ? utf8::escape_for_terminal(step.serviced->symbol) + " +" +
+                                                   std::to_string(static_cast<int>(step.serviced->reward))
+                                             : "-";
   if (step.plan) {
     std::printf("%4d  %-8s %7d %8d  %-13s %10.4f %10.4f %9.3f  %s\n", step.t, cell_text(s.grid, step.cell).c_str(),
                 step.motion_energy_left, step.service_energy_left, serviced.c_str(), step.plan->objective,
@@ -47,10 +50,10 @@ void run(RunArgs& args) {
   MissionOptions options;
   if (!args.quiet) {
     const EnergySplit split = EnergySplit::compute(scenario);
-    std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, planner %s\n", args.scenario.c_str(),
-                scenario.grid.rows(), scenario.grid.cols(), cell_text(scenario.grid, scenario.start).c_str(),
-                cell_text(scenario.grid, scenario.goal).c_str(), scenario.refinement.depth(),
-                scenario.planner.backend.c_str());
+    std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, planner %s\n",
+                utf8::escape_for_terminal(args.scenario).c_str(), scenario.grid.rows(), scenario.grid.cols(),
+                cell_text(scenario.grid, scenario.start).c_str(), cell_text(scenario.grid, scenario.goal).c_str(),
+                scenario.refinement.depth(), scenario.planner.backend.c_str());
     std::printf("energy: E = %d, E_goal = %d, E_kappa = %d (service), E_eps = %d (motion), N = %.3g\n", split.E,
                 split.E_goal, split.E_kappa, split.E_eps, split.N);
     std::printf("%4s  %-8s %7s %8s  %-13s %10s %10s %9s  %s\n", "t", "cell", "motion", "service", "serviced",
@@ -66,7 +69,7 @@ void run(RunArgs& args) {
       "planning %.1f ms in all\n",
       r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
       r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.planning_ms);
-  if (!args.trace.empty()) std::printf("trace written to %s\n", args.trace.c_str());
+  if (!args.trace.empty()) std::printf("trace written to %s\n", utf8::escape_for_terminal(args.trace).c_str());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,6 +15,7 @@
 #include "eisp/input_error.h"
 #include "eisp/model/environment.h"
 #include "eisp/planning/planner.h"
+#include "eisp/utf8_text.h"
 
 namespace eisp {
 
@@ -31,6 +33,8 @@ constexpr double kMaxWorldBytes = 16.0 * 1024 * 1024 * 1024;
 constexpr long long kMaxCostSum = 1LL << 30;
 // Rewards above this could overflow J (a sum over cells of rewards times N) to infinity.
 constexpr double kMaxReward = 1e12;
+// Longest symbol or target name, in Unicode code points (not bytes, not grapheme clusters).
+constexpr std::size_t kMaxNameLength = 64;
 
 std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -165,10 +169,37 @@ Grid read_grid(const json& j, GridSize size) {
   return Grid(rows, cols, std::move(blocked), std::move(cost));
 }
 
+// A symbol or target name: non-empty, valid UTF-8, at most kMaxNameLength code points and no C0,
+// DEL or C1 control character. Printable Unicode, '<', '&' and quotes are allowed: the replay
+// page writes names as text, never as markup, and the terminal gets them escaped. `path` is the
+// object holding the name, `what` says whose name it is ("a child").
+void check_name(const std::string& name, const std::string& path, const std::string& what) {
+  if (name.empty()) throw InputError(path, what + " has an empty name");
+  const std::string quoted = what + "'s name \"" + name + "\"";
+  std::size_t length = 0;
+  for (std::size_t at = 0; at < name.size(); ++length) {
+    const utf8::Decoded d = utf8::decode_at(name, at);
+    if (d.bytes == 0) throw InputError(path, quoted + " is not valid UTF-8");
+    if (utf8::is_control(d.code_point)) {
+      char code[16];
+      std::snprintf(code, sizeof code, "U+%04X", static_cast<unsigned>(d.code_point));
+      throw InputError(path, quoted + " holds the control character " + code +
+                                 " (names may not hold C0, DEL or C1 control characters)");
+    }
+    at += d.bytes;
+  }
+  if (length > kMaxNameLength)
+    throw InputError(path, quoted + " has " + std::to_string(length) + " characters (Unicode code points), more than " +
+                               std::to_string(kMaxNameLength));
+}
+
 Refinement::ChildMap read_children(const json& j, const std::string& path) {
   expect(j.is_object(), j, path, "an object of child symbols and probabilities");
   Refinement::ChildMap children;
-  for (const auto& [name, p] : j.items()) children[name] = number(p, join(path, name));
+  for (const auto& [name, p] : j.items()) {
+    check_name(name, path, "a child");
+    children[name] = number(p, join(path, name));
+  }
   return children;
 }
 
@@ -192,7 +223,10 @@ Refinement read_refinement(const json& j) {
       if (used != key.size() || key.empty() || std::to_string(d) != key)
         throw InputError(path, "level keys must be integers such as \"1\"");
       expect(symbols.is_object(), symbols, path, "an object of symbols");
-      for (const auto& [name, children] : symbols.items()) levels[d][name] = read_children(children, join(path, name));
+      for (const auto& [name, children] : symbols.items()) {
+        check_name(name, path, "a symbol");
+        levels[d][name] = read_children(children, join(path, name));
+      }
       if (symbols.empty()) throw InputError(path, "has no symbols");
     }
   }
@@ -204,6 +238,7 @@ std::vector<Target> read_targets(const json& j, const Refinement& refinement) {
   if (j.empty()) throw InputError("targets", "at least one target is needed");
   std::vector<Target> targets;
   for (const auto& [name, t] : j.items()) {
+    check_name(name, "targets", "a target");
     const std::string path = join("targets", name);
     object(t, path, {"reward", "service_energy"});
     Target target;
