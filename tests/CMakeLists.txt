@@ -22,7 +22,7 @@ eisp_add_test(test_planners test_planner_contract.cpp)
 eisp_add_test(test_mission test_mission.cpp)
 eisp_add_test(test_io test_scenario_io.cpp test_cli.cpp)
 eisp_add_test(test_oracle test_oracle.cpp test_generator.cpp)
-eisp_add_test(test_evaluation test_evaluation.cpp)
+eisp_add_test(test_evaluation test_evaluation.cpp test_report_csv.cpp)
 eisp_add_test(test_milp test_milp.cpp)
 eisp_add_test(test_bnb test_bnb.cpp)
 

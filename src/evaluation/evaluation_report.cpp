@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 
 #include "eisp/evaluation/evaluation.h"
+#include "eisp/utf8_text.h"
 
 namespace eisp {
 
@@ -17,12 +19,26 @@ std::string format(const char* pattern, double v) {
   return buffer;
 }
 
-// A CSV field, quoted when it holds a separator or a quote (RFC 4180).
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+// A CSV text field (RFC 4180: quoted when it holds a comma, a quote or a line break, quotes
+// doubled). A text starting with = + - @ (or tab or CR) would run as a formula in a spreadsheet,
+// so it gets a leading apostrophe; so does a text that starts with one, which makes the rule
+// reversible: a reader drops one leading apostrophe of every text field that has one.
+std::string csv_text(const std::string& text) {
+  std::string field = text;
+  if (!field.empty() && std::string_view("=+-@\t\r'").find(field.front()) != std::string_view::npos)
+    field.insert(field.begin(), '\'');
+  if (field.find_first_of(",\"\r\n") == std::string::npos) return field;
   std::string quoted = "\"";
-  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  for (char ch : field) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return quoted + "\"";
+}
+
+// A case name in a Markdown table cell printed to the terminal: control characters escaped
+// (utf8::escape_for_terminal) and '|' escaped so the name stays in its cell.
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (char ch : utf8::escape_for_terminal(text)) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
 }
 
 }  // namespace
@@ -83,8 +99,8 @@ std::string markdown_table(const Evaluation& ev) {
   for (std::size_t i = 0; i < ev.cases.size(); ++i) {
     const EvaluationCase& c = ev.cases[i];
     const CaseSummary& s = summary[i];
-    out << "| " << c.name << " | " << c.grid.rows << " x " << c.grid.cols << " | " << c.grid.energy << " | "
-        << c.grid.targets << " | " << s.scenarios << " | ";
+    out << "| " << markdown_text(c.name) << " | " << c.grid.rows << " x " << c.grid.cols << " | " << c.grid.energy
+        << " | " << c.grid.targets << " | " << s.scenarios << " | ";
     if (s.scenarios == 0)
       out << "- | - | - | - | - | - | ";
     else
@@ -112,7 +128,7 @@ std::string rows_csv(const Evaluation& ev) {
          "unproven_steps\n";
   for (const auto& r : ev.rows) {
     const EvaluationCase& c = ev.cases[static_cast<std::size_t>(r.case_index)];
-    out << r.case_index + 1 << "," << csv_field(c.name) << "," << c.grid.rows << "," << c.grid.cols << ","
+    out << r.case_index + 1 << "," << csv_text(c.name) << "," << c.grid.rows << "," << c.grid.cols << ","
         << c.grid.energy << "," << c.grid.targets << "," << r.index << "," << r.seed << "," << r.targets_present << ","
         << r.fi_serviced << "," << format("%.10g", r.fi_reward) << "," << r.fi_energy_used << "," << r.eisp_serviced
         << "," << format("%.10g", r.eisp_reward) << "," << r.eisp_energy_used << "," << r.eisp_moves << ","
