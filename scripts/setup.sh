@@ -7,7 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev fonts-dejavu-core
   clang clang-format libclang-rt-14-dev
-  chromium
+  chromium python3
 )
 missing=()
 for p in "${packages[@]}"; do

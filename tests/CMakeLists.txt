@@ -35,4 +35,11 @@ target_link_libraries(test_render PRIVATE eisp_render)
 add_test(NAME replay_browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_browser_test.sh $<TARGET_FILE:eisp_cli>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/trace_small.json ${CMAKE_CURRENT_BINARY_DIR}/browser 16 4)
-set_tests_properties(replay_browser PROPERTIES TIMEOUT 300)
+add_test(NAME replay_browser_pooled
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_browser_test.sh $<TARGET_FILE:eisp_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/trace_pooled.json ${CMAKE_CURRENT_BINARY_DIR}/browser_pooled 16 4)
+# Scenarios whose names are markup: `eisp run --trace`, then the page must run none of them.
+add_test(NAME replay_browser_names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_names_test.sh $<TARGET_FILE:eisp_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/names ${CMAKE_CURRENT_BINARY_DIR}/browser_names)
+set_tests_properties(replay_browser replay_browser_pooled replay_browser_names PROPERTIES TIMEOUT 300)

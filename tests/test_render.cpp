@@ -1,5 +1,6 @@
 // Tests of eisp_render: trace reading, the heat-map colours, the step pictures (PNG pixels, SVG
-// cells), the summary sheet, the replay page and the result plots, on tests/data/trace_small.json.
+// cells), the summary sheet, the replay page (its policy, its SHA-256, names that are markup)
+// and the result plots, on tests/data/trace_small.json and trace_pooled.json.
 #include <cairo.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "eisp/render/mission_figures.h"
 #include "eisp/render/plots.h"
 #include "eisp/render/replay_page.h"
+#include "eisp/render/sha256.h"
 #include "eisp/render/step_panel.h"
 #include "eisp/render/trace.h"
 
@@ -25,6 +27,10 @@ using namespace eisp::render;
 namespace {
 
 const std::string kTrace = std::string(EISP_TEST_DATA) + "/trace_small.json";
+const std::string kPooledTrace = std::string(EISP_TEST_DATA) + "/trace_pooled.json";
+// Names a scenario may hold (SPEC §5 allows printable Unicode, '<', '&' and quotes).
+const std::string kImgName = "<img src=x onerror=\"document.body.dataset.pwned=1\">";
+const std::string kScriptName = "<script>document.body.dataset.pwned=3</script>";
 
 fs::path scratch_dir(const std::string& name) {
   // The pid keeps concurrent runs of the suite (parallel ctest, two build trees) apart.
@@ -43,6 +49,38 @@ std::string slurp(const fs::path& p) {
 
 nlohmann::json fixture_json() {
   return nlohmann::json::parse(slurp(kTrace));
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// The fixture with Sedimentary and Fossil (a target, serviced at t = 2) renamed to markup.
+Trace markup_trace() {
+  std::string text = slurp(kTrace);
+  text = replace_all(text, "\"Sedimentary\"", nlohmann::json(kImgName).dump());
+  text = replace_all(text, "\"Fossil\"", nlohmann::json(kScriptName).dump());
+  return parse_trace(nlohmann::json::parse(text));
+}
+
+std::string hex(const std::array<std::uint8_t, 32>& digest) {
+  std::string out;
+  char buf[3];
+  for (auto b : digest) {
+    std::snprintf(buf, sizeof buf, "%02x", b);
+    out += buf;
+  }
+  return out;
+}
+
+// The text between the first `open` after `from` and the next `close`.
+std::string between(const std::string& text, const std::string& open, const std::string& close, std::size_t from = 0) {
+  const std::size_t a = text.find(open, from);
+  if (a == std::string::npos) return "";
+  const std::size_t b = text.find(close, a + open.size());
+  return text.substr(a + open.size(), b - a - open.size());
 }
 
 // A decoded PNG, for reading pixels back.
@@ -99,6 +137,30 @@ TEST(RenderTrace, ReadsTheFixtureFieldByField) {
   EXPECT_EQ(t.steps[0].plan->size(), 4u);
   ASSERT_TRUE(t.steps[2].serviced.has_value());
   EXPECT_EQ(t.steps[2].serviced->symbol, "Fossil");
+  // Energies at the step's cell (SPEC §5): E = 7, E_kappa 3; 1 move, then 1 more and Fossil's 3.
+  EXPECT_EQ(t.steps[1].energy_left, 6);
+  EXPECT_EQ(t.steps[1].motion_energy_left, 3);
+  EXPECT_EQ(t.steps[1].service_energy_left, 3);
+  EXPECT_EQ(t.steps[2].energy_left, 2);
+  EXPECT_EQ(t.steps[2].service_energy_left, 0);
+  EXPECT_EQ(t.steps[0].decide_ms, 0.6);
+  EXPECT_EQ(t.policy, "eisp");
+}
+
+TEST(RenderTrace, PooledPolicyTracesHaveOnlyTheEnergyLeft) {
+  const Trace t = read_trace(kPooledTrace);
+  EXPECT_EQ(t.policy, "eisp-adaptive");
+  for (const auto& s : t.steps) {
+    EXPECT_FALSE(s.motion_energy_left.has_value());
+    EXPECT_FALSE(s.service_energy_left.has_value());
+  }
+  EXPECT_EQ(t.steps[2].energy_left, 2);
+  EXPECT_EQ(energy_text(t.steps[2]), "energy left 2");
+  EXPECT_EQ(energy_text(read_trace(kTrace).steps[1]), "energy left 6 (motion 3, service 3)");
+  // A trace without a policy (written before SPEC §7) still reads.
+  nlohmann::json j = fixture_json();
+  j.erase("policy");
+  EXPECT_FALSE(parse_trace(j).policy.has_value());
 }
 
 TEST(RenderTrace, MalformedTracesNameTheFieldAtFault) {
@@ -122,6 +184,15 @@ TEST(RenderTrace, MalformedTracesNameTheFieldAtFault) {
   j = fixture_json();
   j["steps"][0]["knowledge"][0][2] = {{"symbol", "Flat"}, {"level", 1}};  // a blocked cell
   EXPECT_EQ(error_of(j), "steps[0].knowledge[0][2]");
+  j = fixture_json();
+  j["steps"][1].erase("energy_left");
+  EXPECT_EQ(error_of(j), "steps[1].energy_left");
+  j = fixture_json();
+  j["steps"][0]["motion_energy_left"] = nullptr;  // service still a number
+  EXPECT_EQ(error_of(j), "steps[0].service_energy_left");
+  j = fixture_json();
+  j["policy"] = {{"name", 3}};
+  EXPECT_EQ(error_of(j), "policy.name");
   EXPECT_THROW(read_trace("/nonexistent/trace.json"), eisp::InputError);
   const fs::path bad = scratch_dir("bad") / "bad.json";
   std::ofstream(bad) << "{\"steps\": [";
@@ -257,15 +328,98 @@ TEST(RenderReplay, PageIsSelfContainedAndEmbedsEveryStepAndCell) {
   EXPECT_DOUBLE_EQ(data["view"]["colour"]["vmax"].get<double>(), 8);
 }
 
-TEST(RenderReplay, SymbolsCannotEndTheDataBlock) {
+TEST(RenderReplay, SymbolsCannotEndOrReopenTheDataBlock) {
   nlohmann::json j = fixture_json();
   j["environment"][3][0] = {"Flat", "</script><script>alert(1)</script>"};
-  const std::string page = build_replay_page(parse_trace(j));
-  // The template has exactly two script elements; the symbol adds no closing tag.
+  j["environment"][3][1] = {"Flat", "<!--<script>"};  // would swallow the next </script>
+  const Trace trace = parse_trace(j);
+  const std::string page = build_replay_page(trace);
+  // The template has exactly two script elements; the symbols add no tag.
   std::size_t closes = 0;
   for (std::size_t at = page.find("</script>"); at != std::string::npos; at = page.find("</script>", at + 1)) ++closes;
   EXPECT_EQ(closes, 2u);
-  EXPECT_NE(page.find("<\\/script>"), std::string::npos);
+  const std::string data = between(page, "<script type=\"application/json\" id=\"eisp-data\">", "</script>");
+  EXPECT_EQ(data.find('<'), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(data), replay_page_data(trace));
+}
+
+TEST(RenderReplay, Sha256AndBase64MatchTheirStandardsTestVectors) {
+  // FIPS 180-4 examples (one block, two blocks) and the million-'a' vector; lengths 55, 64 and
+  // 119 around the padding boundaries, from Python's hashlib.
+  EXPECT_EQ(hex(sha256("")), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(hex(sha256("abc")), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(hex(sha256("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(hex(sha256(std::string(1000000, 'a'))), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(hex(sha256(std::string(55, 'a'))), "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
+  EXPECT_EQ(hex(sha256(std::string(64, 'a'))), "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+  EXPECT_EQ(hex(sha256(std::string(119, 'a'))), "31eba51c313a5c08226adf18d4a359cfdfd8d2e816b13f4af952f7ea6584dcfb");
+  // RFC 4648 section 10.
+  const std::string in = "foobar";
+  const char* want[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
+  for (std::size_t n = 0; n <= in.size(); ++n)
+    EXPECT_EQ(base64(reinterpret_cast<const std::uint8_t*>(in.data()), n), want[n]) << n;
+  EXPECT_EQ(csp_hash_source("abc"), "sha256-ungWv48Bz+pBQUDeXa4iI7ADYaOWF3qctBD/YfIAFa0=");
+}
+
+TEST(RenderReplay, PagePolicyAllowsOnlyItsOwnScriptAndStyleByHash) {
+  const std::string page = build_replay_page(read_trace(kTrace));
+  const std::string policy = replay_page_policy();
+  // Before anything that could run or load.
+  const std::size_t meta = page.find("<meta http-equiv=\"Content-Security-Policy\" content=\"" + policy + "\">");
+  ASSERT_NE(meta, std::string::npos);
+  EXPECT_LT(meta, page.find("<style>"));
+  EXPECT_EQ(policy.rfind("default-src 'none'; ", 0), 0u);
+  EXPECT_EQ(policy.find("unsafe"), std::string::npos);
+  // The hashes are those of the page's one style sheet and one script, byte for byte.
+  const std::string style = between(page, "<style>", "</style>");
+  const std::string script = between(page, "<script>", "</script>");
+  EXPECT_NE(policy.find("style-src '" + csp_hash_source(style) + "'"), std::string::npos);
+  EXPECT_NE(policy.find("script-src '" + csp_hash_source(script) + "'"), std::string::npos);
+  EXPECT_GT(script.size(), 1000u);
+  // The script writes text, never markup (SPEC §5 names reach the page as data).
+  for (const char* sink : {"innerHTML", "outerHTML", "insertAdjacentHTML", "document.write", "eval(", "Function(",
+                           "setAttribute(\"on", "style="})
+    EXPECT_EQ(script.find(sink), std::string::npos) << sink;
+  EXPECT_EQ(page.find(" style="), std::string::npos);  // style attributes would need 'unsafe-inline'
+}
+
+TEST(RenderReplay, MarkupNamesStayDataInThePage) {
+  const Trace trace = markup_trace();
+  const std::string page = build_replay_page(trace);
+  EXPECT_EQ(page.find(kImgName), std::string::npos);
+  EXPECT_EQ(page.find(kScriptName), std::string::npos);
+  EXPECT_EQ(page.find("<img"), std::string::npos);
+  const auto data =
+      nlohmann::json::parse(between(page, "<script type=\"application/json\" id=\"eisp-data\">", "</script>"));
+  EXPECT_EQ(data["trace"]["steps"][2]["serviced"]["symbol"], kScriptName);
+  EXPECT_TRUE(data["view"]["targets"].contains(kScriptName));
+}
+
+// Cairo draws text as glyph outlines: a name that is markup leaves no markup in the SVG.
+TEST(RenderFigures, SvgOfMarkupNamesHoldsOnlyGlyphs) {
+  const Trace trace = markup_trace();
+  const fs::path dir = scratch_dir("markup");
+  FigureOptions options;
+  options.png = false;
+  const auto written = write_mission_figures(trace, dir.string(), options);
+  ASSERT_EQ(written.size(), 5u);
+  for (const auto& path : written) {
+    const std::string svg = slurp(path);
+    ASSERT_EQ(svg.rfind("<?xml", 0), 0u) << path;
+    for (const char* bad : {"<script", "<img", "onerror", "onload", "pwned", "<text", "<foreignObject", "href=\"http"})
+      EXPECT_EQ(svg.find(bad), std::string::npos) << path << " holds " << bad;
+    EXPECT_NE(svg.find("<use xlink:href=\"#glyph"), std::string::npos) << path;
+  }
+}
+
+TEST(RenderFigures, TargetMarksEndOnWholeCharacters) {
+  nlohmann::json j = fixture_json();
+  j["targets"] = {{"\U0001F996 Dino", {{"reward", 8}, {"service_energy", 3}}}};
+  EXPECT_EQ(target_mark(parse_trace(j), "\U0001F996 Dino"), "\U0001F996");
+  j["targets"]["\U0001F996 Rex"] = {{"reward", 5}, {"service_energy", 1}};
+  EXPECT_EQ(target_mark(parse_trace(j), "\U0001F996 Dino"), "\U0001F996 D");
+  EXPECT_EQ(target_mark(parse_trace(j), "\U0001F996 Rex"), "\U0001F996 R");
 }
 
 TEST(RenderPlots, RegretBarsAreAsTallAsTheirMeans) {

@@ -11,6 +11,7 @@ add_library(eisp_render STATIC
   step_panel.cpp
   panel_key.cpp
   mission_figures.cpp
+  sha256.cpp
   replay_template.cpp
   replay_page.cpp
   plot_frame.cpp

@@ -94,7 +94,8 @@ void write_summary_sheet(const Trace& trace, const std::vector<int>& steps, cons
   cairo_t* cr = canvas.cr();
   const std::string heading = "Reward evolution over the mission: " + std::to_string(trace.rows) + "x" +
                               std::to_string(trace.cols) + " grid, " + std::to_string(trace.steps.size()) +
-                              " arrivals, " + std::to_string(n) + " shown";
+                              " arrivals, " + std::to_string(n) + " shown" +
+                              (trace.policy ? ", policy " + *trace.policy : std::string());
   draw_text(cr, kMargin, kMargin, heading, {18, true, {0.1, 0.1, 0.1}, Align::start, Align::start});
   for (int i = 0; i < n; ++i) {
     const double x = kMargin + (i % per_row) * (panel.width + kGap);

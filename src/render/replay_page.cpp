@@ -3,8 +3,10 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "eisp/render/colour_map.h"
+#include "eisp/render/sha256.h"
 #include "eisp/render/step_panel.h"
 #include "output_file.h"
 #include "replay_template.h"
@@ -48,17 +50,34 @@ nlohmann::json replay_page_data(const Trace& trace) {
   return {{"view", view}, {"trace", trace.json}};
 }
 
+std::string replay_page_policy() {
+  // Nothing but this page's own style and script may run, and nothing is fetched: an element
+  // injected through a missed text write could neither run a handler nor call home.
+  return "default-src 'none'; script-src '" + csp_hash_source(replay_script()) + "'; style-src '" +
+         csp_hash_source(replay_style()) + "'; base-uri 'none'; form-action 'none'";
+}
+
 std::string build_replay_page(const Trace& trace) {
   std::string data = replay_page_data(trace).dump();
-  // "</" may only occur inside JSON strings, where "<\/" means the same; this keeps a symbol
-  // such as "</script>" from ending the data block early.
-  for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3))
-    data.replace(at, 2, "<\\/");
-  std::string page(replay_template());
-  const std::size_t at = page.find(kReplayDataMarker);
-  if (at == std::string::npos) throw std::logic_error("replay template lacks its data marker");
-  page.replace(at, kReplayDataMarker.size(), data);
-  return page;
+  // '<' occurs in JSON only inside strings, where \u003c means the same; so no symbol (such as
+  // "</script>" or "<!--<script>") can end or re-open the data block.
+  for (std::size_t at = data.find('<'); at != std::string::npos; at = data.find('<', at + 6))
+    data.replace(at, 1, "\\u003c");
+  // The markers are looked for in the template only, never in what replaces them.
+  const std::string_view page = replay_template();
+  const std::pair<std::string_view, std::string> parts[] = {{kReplayCspMarker, replay_page_policy()},
+                                                            {kReplayStyleMarker, std::string(replay_style())},
+                                                            {kReplayDataMarker, std::move(data)},
+                                                            {kReplayScriptMarker, std::string(replay_script())}};
+  std::string out;
+  std::size_t from = 0;
+  for (const auto& [marker, text] : parts) {
+    const std::size_t at = page.find(marker, from);
+    if (at == std::string_view::npos) throw std::logic_error("replay template lacks a marker");
+    out.append(page.substr(from, at - from)).append(text);
+    from = at + marker.size();
+  }
+  return out.append(page.substr(from));
 }
 
 void write_replay_page(const Trace& trace, const std::string& path) {

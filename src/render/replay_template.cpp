@@ -1,6 +1,9 @@
 // The replay page template (see replay_template.h). Plain HTML, CSS and script with no external
 // resource, so the written page opens from the file system with the network closed. The heat
-// map colours come from the embedded data (C++ colour_map), not from this script.
+// map colours come from the embedded data (C++ colour_map), not from this script. Every text
+// that comes from the trace (symbol, target and cell names, numbers) is written with
+// textContent or as an attribute value, never parsed as HTML; the page's Content-Security-Policy
+// (replay_page.cpp) lets only this style and this script run.
 #include "replay_template.h"
 
 namespace eisp::render {
@@ -10,9 +13,51 @@ std::string_view replay_template() {
 <html lang="en">
 <head>
 <meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="/*EISP_CSP*/">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>EISP mission replay</title>
-<style>
+<style>/*EISP_STYLE*/</style>
+</head>
+<body>
+<h1>EISP mission replay</h1>
+<div id="summary"></div>
+<div id="controls">
+  <button id="play" type="button">Play</button>
+  <button id="prev" type="button" title="previous step (left arrow)">&#9664;</button>
+  <input id="slider" type="range" min="0" max="0" value="0" step="1" aria-label="step">
+  <button id="next" type="button" title="next step (right arrow)">&#9654;</button>
+  <span>step <span id="step-index">1</span> of <span id="step-count">0</span></span>
+</div>
+<div id="layout">
+  <div>
+    <div id="title"></div>
+    <div id="energies"></div>
+    <svg id="grid" xmlns="http://www.w3.org/2000/svg"></svg>
+  </div>
+  <div id="side">
+    <div id="bar-title">reward R(x)</div>
+    <div id="bar"><div id="bar-gradient"></div><div id="bar-labels"></div></div>
+    <h2>This step</h2>
+    <table class="info" id="step-info"></table>
+    <h2>Serviced targets so far</h2>
+    <div id="serviced"></div>
+    <h2>Key</h2>
+    <div id="key"></div>
+    <p>Hover a cell for what the robot knows about it and its hidden truth. Keys: left/right arrow, space.</p>
+  </div>
+</div>
+<div id="tooltip"></div>
+<pre id="selftest-result"></pre>
+<script type="application/json" id="eisp-data">/*EISP_REPLAY_DATA*/</script>
+<script>/*EISP_SCRIPT*/</script>
+</body>
+</html>
+)eisp_html";
+  return page;
+}
+
+std::string_view replay_style() {
+  static constexpr std::string_view style = R"eisp_css(
   body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 18px; color: #1a1a1a; background: #fff; }
   h1 { font-size: 20px; margin: 0 0 4px 0; }
   #summary { color: #444; font-size: 13px; margin-bottom: 10px; }
@@ -37,40 +82,18 @@ std::string_view replay_template() {
   .key-row { display: flex; align-items: center; gap: 8px; margin: 3px 0; }
   .swatch { width: 16px; height: 16px; display: inline-block; box-sizing: border-box; }
   #selftest-result { font-family: monospace; font-size: 12px; }
-</style>
-</head>
-<body>
-<h1>EISP mission replay</h1>
-<div id="summary"></div>
-<div id="controls">
-  <button id="play" type="button">Play</button>
-  <button id="prev" type="button" title="previous step (left arrow)">&#9664;</button>
-  <input id="slider" type="range" min="0" max="0" value="0" step="1" aria-label="step">
-  <button id="next" type="button" title="next step (right arrow)">&#9654;</button>
-  <span>step <span id="step-index">1</span> of <span id="step-count">0</span></span>
-</div>
-<div id="layout">
-  <div>
-    <div id="title"></div>
-    <div id="energies"></div>
-    <svg id="grid" xmlns="http://www.w3.org/2000/svg"></svg>
-  </div>
-  <div id="side">
-    <div style="font-weight:bold;margin-bottom:6px">reward R(x)</div>
-    <div id="bar"><div id="bar-gradient"></div><div id="bar-labels"></div></div>
-    <h2>This step</h2>
-    <table class="info" id="step-info"></table>
-    <h2>Serviced targets so far</h2>
-    <div id="serviced"></div>
-    <h2>Key</h2>
-    <div id="key"></div>
-    <p>Hover a cell for what the robot knows about it and its hidden truth. Keys: left/right arrow, space.</p>
-  </div>
-</div>
-<div id="tooltip"></div>
-<pre id="selftest-result"></pre>
-<script type="application/json" id="eisp-data">/*EISP_REPLAY_DATA*/</script>
-<script>
+  #bar-title { font-weight: bold; margin-bottom: 6px; }
+  .energy-bar { display: flex; align-items: center; gap: 8px; margin: 2px 0; }
+  .energy-name { width: 54px; }
+  .energy-track { width: 160px; height: 10px; border: 1px solid #777; background: #f2f2f2; display: inline-block; }
+  .energy-fill { height: 100%; background: #3a7d44; display: block; }
+  .tip-head { font-weight: bold; }
+)eisp_css";
+  return style;
+}
+
+std::string_view replay_script() {
+  static constexpr std::string_view script = R"eisp_js(
 "use strict";
 (function () {
   const data = JSON.parse(document.getElementById("eisp-data").textContent);
@@ -89,6 +112,14 @@ std::string_view replay_template() {
     if (parent) parent.appendChild(e);
     return e;
   }
+  // An HTML element whose text is set as text (never parsed as HTML).
+  function html(name, text, className) {
+    const e = document.createElement(name);
+    if (text !== undefined) e.textContent = text;
+    if (className) e.className = className;
+    return e;
+  }
+  function known(v) { return v !== null && v !== undefined; }
   function hexToRgb(h) { return [1, 3, 5].map(i => parseInt(h.substr(i, 2), 16)); }
   function mix(a, b, t) {
     const x = hexToRgb(a), y = hexToRgb(b);
@@ -153,7 +184,7 @@ std::string_view replay_template() {
       cellRect.push(rect);
       valueText.push(el("text", { x: cx(c), y: PAD + r * S + S * 0.43, "text-anchor": "middle",
                                   "font-size": Math.round(S * 0.2), "font-weight": "bold" }, svg));
-      knowText.push(el("text", { x: cx(c), y: PAD + r * S + S * 0.92, "text-anchor": "middle",
+      knowText.push(el("text", { class: "knowledge", "data-row": r, "data-col": c, x: cx(c), y: PAD + r * S + S * 0.92, "text-anchor": "middle",
                                  "font-size": Math.max(8, Math.round(S * 0.14)) }, svg));
     }
   }
@@ -178,6 +209,35 @@ std::string_view replay_template() {
   function label(x, y, text, colour, parent) {
     el("rect", { x: x, y: y, width: text.length * S * 0.095 + 4, height: S * 0.17, fill: "#fff", "fill-opacity": 0.85 }, parent);
     el("text", { x: x + 2, y: y + S * 0.135, "font-size": Math.round(S * 0.13), "font-weight": "bold", fill: colour }, parent).textContent = text;
+  }
+
+  // The step's energies exactly as the trace gives them (SPEC sections 5 and 7): energy_left always; the
+  // motion and service parts, each a bar against its share of the split, when the policy splits
+  // the energy; one bar against E when it keeps one pool.
+  function energyBar(label, id, value, max) {
+    const row = html("div", undefined, "energy-bar");
+    const track = html("span", undefined, "energy-track"), fill = html("span", undefined, "energy-fill");
+    fill.style.width = (max > 0 ? 100 * Math.max(0, Math.min(1, value / max)) : 0) + "%";
+    track.appendChild(fill);
+    const number = html("span", String(value)), amount = html("span");
+    number.id = id;
+    amount.append(number, " of " + max);
+    row.append(html("span", label, "energy-name"), track, amount);
+    return row;
+  }
+  function showEnergies(st) {
+    const box = document.getElementById("energies"), a = T.allocation;
+    box.replaceChildren();
+    if (known(st.motion_energy_left)) {
+      const total = html("div", "energy left ");
+      const number = html("span", String(st.energy_left));
+      number.id = "energy-left";
+      total.appendChild(number);
+      box.append(total, energyBar("motion", "motion-left", st.motion_energy_left, a.E_eps),
+                 energyBar("service", "service-left", st.service_energy_left, a.E_kappa));
+    } else {
+      box.appendChild(energyBar("energy", "energy-left", st.energy_left, a.E));
+    }
   }
 
   function render(k) {
@@ -247,45 +307,41 @@ std::string_view replay_template() {
     if (!st.plan && same(st.cell, V.goal)) title += " \u2014 goal reached";
     if (st.serviced) title += " \u2014 serviced " + pretty(st.serviced.symbol) + " (+" + fmt(st.serviced.reward) + ")";
     document.getElementById("title").textContent = title;
-    document.getElementById("energies").textContent =
-      "energy left: motion " + st.motion_energy_left + ", service " + st.service_energy_left;
+    showEnergies(st);
     const info = [["cell", "[" + st.cell.join(", ") + "]"],
                   ["plan length", st.plan ? (st.plan.length - 1) + " moves to the goal" : "none (at the goal)"],
                   ["objective J", st.objective === null || st.objective === undefined ? "\u2014" : fmt(st.objective)],
                   ["bound", st.bound === null || st.bound === undefined ? "\u2014" : fmt(st.bound)],
                   ["proven optimal", st.proven_optimal === null || st.proven_optimal === undefined ? "\u2014" : String(st.proven_optimal)],
                   ["solve time", st.solve_ms === null || st.solve_ms === undefined ? "\u2014" : fmt(st.solve_ms) + " ms"]];
+    if (known(st.decide_ms)) info.push(["decide time", fmt(st.decide_ms) + " ms"]);
     const table = document.getElementById("step-info");
-    table.innerHTML = "";
+    table.replaceChildren();
     for (const [a, b] of info) {
       const tr = table.insertRow();
       tr.insertCell().textContent = a;
       tr.insertCell().textContent = b;
     }
     const sv = document.getElementById("serviced");
-    sv.innerHTML = "";
+    sv.replaceChildren();
     let total = 0;
     for (let j = 0; j <= k; ++j)
       if (steps[j].serviced) {
         total += steps[j].serviced.reward;
-        const d = document.createElement("div");
-        d.className = "serviced-item";
-        d.textContent = "t = " + steps[j].t + ": " + pretty(steps[j].serviced.symbol) + " at [" +
-                        steps[j].cell.join(", ") + "], +" + fmt(steps[j].serviced.reward);
-        sv.appendChild(d);
+        sv.appendChild(html("div", "t = " + steps[j].t + ": " + pretty(steps[j].serviced.symbol) + " at [" +
+                                   steps[j].cell.join(", ") + "], +" + fmt(steps[j].serviced.reward), "serviced-item"));
       }
-    const tot = document.createElement("div");
-    tot.innerHTML = "<b>service reward: " + fmt(total) + "</b>";
-    sv.appendChild(tot);
+    sv.appendChild(html("div")).appendChild(html("b", "service reward: " + fmt(total)));
     document.getElementById("slider").value = k;
     document.getElementById("step-index").textContent = k + 1;
   }
 
   const tip = document.getElementById("tooltip");
-  function tipText(r, c) {
+  // The hover text, one string per line; the first is the heading.
+  function tipLines(r, c) {
     const st = steps[current];
-    const lines = ["<b>cell [" + r + ", " + c + "]</b>"];
-    if (blocked(r, c)) return lines.concat(["blocked: not traversable, no symbol"]).join("<br>");
+    const lines = ["cell [" + r + ", " + c + "]"];
+    if (blocked(r, c)) return lines.concat(["blocked: not traversable, no symbol"]);
     const m = st.knowledge[r][c];
     lines.push(m.symbol === null ? "knowledge: unobserved (root, level " + m.level + ")"
                                  : "knowledge: " + pretty(m.symbol) + " (level " + m.level + ")");
@@ -297,9 +353,14 @@ std::string_view replay_template() {
     if (dist([r, c], st.cell) <= D) flags.push("in sensing range");
     if (st.plan && st.plan.some(p => same(p, [r, c]))) flags.push("on the plan");
     if (flags.length) lines.push(flags.join(", "));
-    return lines.join("<br>");
+    return lines;
   }
-  function showTip(r, c, ev) { tip.innerHTML = tipText(r, c); tip.style.display = "block"; tip.dataset.cell = r + "," + c; moveTip(ev); }
+  function showTip(r, c, ev) {
+    tip.replaceChildren(...tipLines(r, c).map((line, i) => html("div", line, i === 0 ? "tip-head" : "tip-line")));
+    tip.style.display = "block";
+    tip.dataset.cell = r + "," + c;
+    moveTip(ev);
+  }
   function moveTip(ev) { tip.style.left = (ev.clientX + 14) + "px"; tip.style.top = (ev.clientY + 14) + "px"; }
   function hideTip() { tip.style.display = "none"; }
 
@@ -320,10 +381,18 @@ std::string_view replay_template() {
     const a = T.allocation, res = T.result;
     const cellsFree = T.environment.flat().filter(x => x !== null).length;
     const summary = document.getElementById("summary");
-    summary.textContent = rows + "x" + cols + " grid (" + (rows * cols) + " cells, " + cellsFree + " free), D = " + D +
-      ", " + steps.length + " steps. Energy E = " + a.E + ": E_goal " + a.E_goal + ", E_kappa " + a.E_kappa +
-      ", E_eps " + a.E_eps + ". Result: " + (res.reached_goal ? "reached the goal" : "did not reach the goal") +
-      ", service reward " + fmt(res.service_reward) + ", " + res.targets_serviced + " targets serviced.";
+    const split = known(a.E_kappa) ? ", E_kappa " + a.E_kappa + ", E_eps " + a.E_eps : " (one energy pool)";
+    summary.replaceChildren();
+    if (T.policy && typeof T.policy.name === "string") {
+      summary.appendChild(document.createTextNode("Policy "));
+      summary.appendChild(html("span", T.policy.name)).id = "policy";
+      summary.appendChild(document.createTextNode(". "));
+    }
+    summary.appendChild(document.createTextNode(
+      rows + "x" + cols + " grid (" + (rows * cols) + " cells, " + cellsFree + " free), D = " + D +
+      ", " + steps.length + " steps. Energy E = " + a.E + ": E_goal " + a.E_goal + split +
+      ". Result: " + (res.reached_goal ? "reached the goal" : "did not reach the goal") +
+      ", service reward " + fmt(res.service_reward) + ", " + res.targets_serviced + " targets serviced."));
     summary.dataset.cells = rows * cols;
     summary.dataset.steps = steps.length;
     document.getElementById("step-count").textContent = steps.length;
@@ -356,22 +425,29 @@ std::string_view replay_template() {
     low.textContent = "\u2013 " + fmt(cm.vmin) + (cm.vmin === -1 ? " visited" : "");
     labels.appendChild(low);
     const key = document.getElementById("key");
+    // Icons are styled through the CSSOM (allowed by the page's policy, unlike style attributes).
+    function swatch(css) {
+      const s = html("span", undefined, "swatch");
+      Object.assign(s.style, css);
+      return s;
+    }
     const entries = [
-      ["<span class='swatch' style='border-radius:50%;background:#141419;border:2px solid #888'></span>", "robot"],
-      ["<span class='swatch' style='border-radius:50%;background:" + C.node + ";transform:scale(0.6)'></span>", "planned path (arrows) to the goal"],
-      ["<span class='swatch' style='border:3px solid " + C.sensing + "'></span>", "in sensing range (distance \u2264 D = " + D + ")"],
-      ["<span class='swatch' style='border:2px dashed " + C.target + ";transform:rotate(45deg) scale(0.8)'></span>", "target, hidden (not yet identified)"],
-      ["<span class='swatch' style='background:" + C.target + ";transform:rotate(45deg) scale(0.8)'></span>", "target, identified (\u2713 once serviced)"],
-      ["<span class='swatch' style='border:3px dashed " + C.goal + "'></span>", "goal cell"],
-      ["<span class='swatch' style='background:" + C.blocked + "'></span>", "blocked cell"],
-      ["<span class='swatch' style='background:" + cm.negative_at_min + "'></span>", "visited cell (reward -1)"]];
-    for (const name in V.targets)
-      entries.push(["<b style='color:" + C.target + "'>" + V.targets[name].mark + "</b>",
-                    pretty(name) + ": reward " + fmt(V.targets[name].reward) + ", service energy " + V.targets[name].service_energy]);
+      [swatch({ borderRadius: "50%", background: "#141419", border: "2px solid #888" }), "robot"],
+      [swatch({ borderRadius: "50%", background: C.node, transform: "scale(0.6)" }), "planned path (arrows) to the goal"],
+      [swatch({ border: "3px solid " + C.sensing }), "in sensing range (distance \u2264 D = " + D + ")"],
+      [swatch({ border: "2px dashed " + C.target, transform: "rotate(45deg) scale(0.8)" }), "target, hidden (not yet identified)"],
+      [swatch({ background: C.target, transform: "rotate(45deg) scale(0.8)" }), "target, identified (\u2713 once serviced)"],
+      [swatch({ border: "3px dashed " + C.goal }), "goal cell"],
+      [swatch({ background: C.blocked }), "blocked cell"],
+      [swatch({ background: cm.negative_at_min }), "visited cell (reward -1)"]];
+    for (const name in V.targets) {
+      const mark = html("b", V.targets[name].mark);
+      mark.style.color = C.target;
+      entries.push([mark, pretty(name) + ": reward " + fmt(V.targets[name].reward) + ", service energy " + V.targets[name].service_energy]);
+    }
     for (const [icon, text] of entries) {
-      const d = document.createElement("div");
-      d.className = "key-row";
-      d.innerHTML = icon + "<span>" + text + "</span>";
+      const d = html("div", undefined, "key-row");
+      d.append(icon, html("span", text, "key-text"));
       key.appendChild(d);
     }
   }
@@ -393,7 +469,9 @@ std::string_view replay_template() {
     }
     const free = cellRect.find(r => !r.classList.contains("blocked"));
     free.dispatchEvent(new MouseEvent("mouseenter", { clientX: 10, clientY: 10 }));
-    if (!/knowledge: .*<br>reward: .*<br>hidden truth: /.test(tip.innerHTML)) problems.push("hover shows no cell details");
+    const shown = Array.from(tip.children, e => e.textContent);
+    if (shown.length < 4 || !shown[1].startsWith("knowledge: ") || !shown[2].startsWith("reward: ") ||
+        !shown[3].startsWith("hidden truth: ")) problems.push("hover shows no cell details");
     hideTip();
     const out = document.getElementById("selftest-result");
     out.dataset.cells = cells;
@@ -411,12 +489,13 @@ std::string_view replay_template() {
     selfTest();
     render(m ? Math.min(steps.length - 1, Number(m[1])) : 0);
   }
+  // #hover=R,C: hover that cell as a mouse would and leave its details shown (for tests).
+  const h = hash.match(/hover=(\d+),(\d+)/);
+  if (h && Number(h[1]) < rows && Number(h[2]) < cols)
+    cellRect[Number(h[1]) * cols + Number(h[2])].dispatchEvent(new MouseEvent("mouseenter", { clientX: 10, clientY: 10 }));
 })();
-</script>
-</body>
-</html>
-)eisp_html";
-  return page;
+)eisp_js";
+  return script;
 }
 
 }  // namespace eisp::render

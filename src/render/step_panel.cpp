@@ -9,6 +9,7 @@
 
 #include "eisp/render/canvas.h"
 #include "eisp/render/reward_format.h"
+#include "eisp/utf8_text.h"
 #include "marks.h"
 
 namespace eisp::render {
@@ -30,11 +31,6 @@ std::string step_title(const Trace& trace, int k) {
   if (s.serviced)
     title += "   serviced " + pretty_symbol(s.serviced->symbol) + " (+" + format_reward(s.serviced->reward) + ")";
   return title;
-}
-
-std::string step_subtitle(const TraceStep& s) {
-  return "energy left: motion " + std::to_string(s.motion_energy_left) + ", service " +
-         std::to_string(s.service_energy_left);
 }
 
 marks::TargetState target_state(const Trace& trace, int k, GridCell c) {
@@ -157,7 +153,7 @@ void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourS
   const double title_size = std::min(17.0, size.width / 18);
   draw_text(cr, x + kAxisBand, y + 4, step_title(trace, k),
             {title_size, true, {0.1, 0.1, 0.1}, Align::start, Align::start});
-  draw_text(cr, x + kAxisBand, y + 8 + title_size * 1.3, step_subtitle(step),
+  draw_text(cr, x + kAxisBand, y + 8 + title_size * 1.3, energy_text(step),
             {title_size * 0.8, false, {0.25, 0.25, 0.25}, Align::start, Align::start});
 
   const GridGeometry g{x + kAxisBand, y + kTitleHeight + kAxisBand, style.cell};
@@ -205,8 +201,20 @@ void draw_step_panel(cairo_t* cr, const Trace& trace, int k, const RewardColourS
   marks::robot(cr, g.cx(step.cell), g.cy(step.cell), g.cell * 0.13);
 }
 
+// The trace's own numbers (SPEC §5): the motion and service parts only for a split policy.
+std::string energy_text(const TraceStep& s) {
+  std::string text = "energy left " + std::to_string(s.energy_left);
+  if (s.motion_energy_left && s.service_energy_left)
+    text += " (motion " + std::to_string(*s.motion_energy_left) + ", service " +
+            std::to_string(*s.service_energy_left) + ")";
+  return text;
+}
+
 std::string target_mark(const Trace& trace, const std::string& symbol) {
-  for (std::size_t len = 1; len < symbol.size(); ++len) {
+  // Prefixes end on whole characters: a byte cut in the middle of one (an emoji's first byte)
+  // would be invalid UTF-8 in the pictures and the page data.
+  auto next = [&](std::size_t at) { return at + std::max<std::size_t>(1, utf8::decode_at(symbol, at).bytes); };
+  for (std::size_t len = next(0); len < symbol.size(); len = next(len)) {
     bool unique = true;
     for (const auto& [other, t] : trace.targets)
       if (other != symbol && other.compare(0, len, symbol, 0, len) == 0) unique = false;

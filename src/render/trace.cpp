@@ -105,12 +105,26 @@ std::optional<Knowledge> read_knowledge(const json& v, const std::string& p, int
   return k;
 }
 
+std::optional<int> as_optional_int(const json& j, const std::string& path) {
+  if (j.is_null()) return std::nullopt;
+  return as_int(j, path);
+}
+
+// energy_left always; motion and service both numbers (a split policy) or both null (a pooled
+// one), SPEC §5 and §7.
+void read_energies(const json& j, const std::string& p, TraceStep& s) {
+  s.energy_left = as_int(field(j, "energy_left", p), join(p, "energy_left"));
+  s.motion_energy_left = as_optional_int(field(j, "motion_energy_left", p), join(p, "motion_energy_left"));
+  s.service_energy_left = as_optional_int(field(j, "service_energy_left", p), join(p, "service_energy_left"));
+  if (s.motion_energy_left.has_value() != s.service_energy_left.has_value())
+    throw InputError(join(p, "service_energy_left"), "must be null exactly when motion_energy_left is null");
+}
+
 TraceStep read_step(const json& j, const std::string& p, const Trace& trace) {
   TraceStep s;
   s.t = as_int(field(j, "t", p), join(p, "t"));
   s.cell = as_cell(field(j, "cell", p), join(p, "cell"), trace.rows, trace.cols);
-  s.motion_energy_left = as_int(field(j, "motion_energy_left", p), join(p, "motion_energy_left"));
-  s.service_energy_left = as_int(field(j, "service_energy_left", p), join(p, "service_energy_left"));
+  read_energies(j, p, s);
   if (const json& sv = field(j, "serviced", p); !sv.is_null()) {
     const std::string sp = join(p, "serviced");
     const json& sym = field(sv, "symbol", sp);
@@ -141,6 +155,8 @@ TraceStep read_step(const json& j, const std::string& p, const Trace& trace) {
   if (auto it = j.find("objective"); it != j.end() && !it->is_null())
     s.objective = as_number(*it, join(p, "objective"));
   if (auto it = j.find("bound"); it != j.end() && !it->is_null()) s.bound = as_number(*it, join(p, "bound"));
+  if (auto it = j.find("decide_ms"); it != j.end() && !it->is_null())
+    s.decide_ms = as_number(*it, join(p, "decide_ms"));
   return s;
 }
 
@@ -183,6 +199,11 @@ Trace parse_trace(const json& j) {
   trace.goal = j.contains("goal") ? as_cell(j["goal"], "goal", trace.rows, trace.cols) : trace.steps.back().cell;
   field(j, "allocation", "");
   field(j, "result", "");
+  if (auto it = j.find("policy"); it != j.end()) {
+    const json& name = field(*it, "name", "policy");
+    if (!name.is_string()) throw InputError("policy.name", "expected a string");
+    trace.policy = name.get<std::string>();
+  }
   trace.json = j;
   return trace;
 }

@@ -12,6 +12,9 @@ namespace eisp::render {
 // What the page's script reads: the trace as given plus the view the C++ side fixes (grid size,
 // D, start, goal, targets and the heat-map colour scale, so the page and the pictures agree).
 nlohmann::json replay_page_data(const Trace& trace);
+// The page's Content-Security-Policy: only its own inline style and script (by SHA-256 hash),
+// no network, no base URL, no form targets.
+std::string replay_page_policy();
 std::string build_replay_page(const Trace& trace);
 // Writes the page atomically; throws std::runtime_error on I/O failure.
 void write_replay_page(const Trace& trace, const std::string& path);

@@ -39,6 +39,10 @@ void draw_colour_bar(cairo_t* cr, const RewardColourScale& scale, double x, doub
 Size legend_size(const Trace& trace);
 void draw_legend(cairo_t* cr, const Trace& trace, double x, double y);
 
+// "energy left 7 (motion 4, service 3)", or "energy left 7" for a pooled policy: the numbers the
+// step's pictures and the replay page print.
+std::string energy_text(const TraceStep& step);
+
 // Short mark of a target type in its diamond: the first letter, or more when two types share it.
 std::string target_mark(const Trace& trace, const std::string& symbol);
 

@@ -32,17 +32,22 @@ struct ServiceEvent {
   double reward = 0;
 };
 
+// The energies describe the robot at the step's cell, after its arrival and its servicing there
+// (SPEC §5): energy_left = E minus all energy used so far; the motion and service parts are the
+// split policy's (E_eps and E_kappa minus what each has used) and absent for a pooled policy.
 struct TraceStep {
   int t = 0;
   GridCell cell;
-  int motion_energy_left = 0;
-  int service_energy_left = 0;
+  int energy_left = 0;
+  std::optional<int> motion_energy_left;
+  std::optional<int> service_energy_left;
   std::optional<ServiceEvent> serviced;
   std::vector<std::optional<Knowledge>> knowledge;  // row-major; nullopt for blocked cells
   std::optional<std::vector<double>> rewards;       // row-major; NaN for blocked; none at the goal
   std::optional<std::vector<GridCell>> plan;        // current cell .. goal; none at the goal
   std::optional<double> objective;
   std::optional<double> bound;
+  std::optional<double> decide_ms;  // SPEC §7; absent in traces written before policies
 };
 
 struct Trace {
@@ -55,7 +60,8 @@ struct Trace {
   // Hidden chain per cell, symbols of level D .. 0; nullopt for blocked cells.
   std::vector<std::optional<std::vector<std::string>>> environment;
   std::vector<TraceStep> steps;
-  nlohmann::json json;  // the trace as read, for the replay page
+  std::optional<std::string> policy;  // the name in the trace's `policy` object (SPEC §7), if any
+  nlohmann::json json;                // the trace as read, for the replay page
 
   int index(GridCell c) const { return c.row * cols + c.col; }
   bool blocked(GridCell c) const { return !environment[index(c)].has_value(); }
