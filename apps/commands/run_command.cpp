@@ -9,6 +9,7 @@
 #include "eisp/io/scenario_io.h"
 #include "eisp/io/trace_io.h"
 #include "eisp/policies/policy.h"
+#include "eisp/utf8_text.h"
 #include "eisp/world/mission.h"
 
 namespace eisp::cli {
@@ -31,8 +32,10 @@ std::string energy_text(const std::optional<int>& v) {
 }
 
 void print_step(const Scenario& s, const StepRecord& step) {
-  const std::string serviced =
-      step.serviced ? step.serviced->symbol + " +" + std::to_string(static_cast<int>(step.serviced->reward)) : "-";
+  // Names come from the scenario file: printed escaped, so none reaches the terminal raw.
+  const std::string serviced = step.serviced ? utf8::escape_for_terminal(step.serviced->symbol) + " +" +
+                                                   std::to_string(static_cast<int>(step.serviced->reward))
+                                             : "-";
   std::printf("%4d  %-8s %6d %7s %8s  %-13s ", step.t, cell_text(s.grid, step.cell).c_str(), step.energy_left,
               energy_text(step.motion_energy_left).c_str(), energy_text(step.service_energy_left).c_str(),
               serviced.c_str());
@@ -47,10 +50,10 @@ void print_step(const Scenario& s, const StepRecord& step) {
 }
 
 void print_header(const RunArgs& args, const Scenario& scenario, const Mission& mission) {
-  std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, policy %s", args.scenario.c_str(),
-              scenario.grid.rows(), scenario.grid.cols(), cell_text(scenario.grid, scenario.start).c_str(),
-              cell_text(scenario.grid, scenario.goal).c_str(), scenario.refinement.depth(),
-              std::string(mission.policy().name()).c_str());
+  std::printf("scenario %s: %dx%d grid, start %s, goal %s, D = %d, policy %s",
+              utf8::escape_for_terminal(args.scenario).c_str(), scenario.grid.rows(), scenario.grid.cols(),
+              cell_text(scenario.grid, scenario.start).c_str(), cell_text(scenario.grid, scenario.goal).c_str(),
+              scenario.refinement.depth(), std::string(mission.policy().name()).c_str());
   if (dynamic_cast<const PlanningPolicy*>(&mission.policy()))
     std::printf(", planner %s", scenario.planner.backend.c_str());
   std::printf("\n");
@@ -82,7 +85,7 @@ void run(RunArgs& args) {
       "deciding %.1f ms in all\n",
       r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
       r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.decide_ms);
-  if (!args.trace.empty()) std::printf("trace written to %s\n", args.trace.c_str());
+  if (!args.trace.empty()) std::printf("trace written to %s\n", utf8::escape_for_terminal(args.trace).c_str());
 }
 
 }  // namespace
