@@ -12,8 +12,10 @@ add_executable(eisp_cli
   commands/output_paths.cpp
   commands/render_command.cpp
   commands/replay_command.cpp
+  commands/options_command.cpp
 )
 set_target_properties(eisp_cli PROPERTIES OUTPUT_NAME eisp RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(eisp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(eisp_cli PRIVATE ${EISP_WARNINGS})
 target_link_libraries(eisp_cli PRIVATE eisp eisp_render CLI11::CLI11)
+target_compile_definitions(eisp_cli PRIVATE EISP_VERSION="${PROJECT_VERSION}")

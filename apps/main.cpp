@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       "(Kamale, Haesaert, Vasile, CDC 2023). A robot with a fixed energy budget searches a grid for\n"
       "hidden targets, re-planning a maximum-reward path to its goal at every step."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "eisp 0.1.0");
+  app.set_version_flag("--version", "eisp " EISP_VERSION);
   eisp::cli::add_run_command(app);
   eisp::cli::add_plan_command(app);
   eisp::cli::add_bench_command(app);
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   eisp::cli::add_merge_command(app);
   eisp::cli::add_render_command(app);
   eisp::cli::add_replay_command(app);
+  eisp::cli::add_options_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,7 +12,9 @@ function(eisp_add_test name)
   target_compile_definitions(${name} PRIVATE
     EISP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     EISP_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios"
-    EISP_BINARY="$<TARGET_FILE:eisp_cli>")
+    EISP_BINARY="$<TARGET_FILE:eisp_cli>"
+    EISP_PROJECT_VERSION="${PROJECT_VERSION}"
+    EISP_DOCS="${PROJECT_SOURCE_DIR}/docs")
   add_dependencies(${name} eisp_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()

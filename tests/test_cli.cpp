@@ -20,7 +20,38 @@ TEST(Cli, RunMarsEndsAtTheDockAndWritesATrace) {
   const auto j = nlohmann::json::parse(test::read_text(trace.string()));
   EXPECT_EQ(j["steps"].back()["cell"], nlohmann::json::array({7, 6}));
   EXPECT_TRUE(j["result"]["reached_goal"].get<bool>());
+  // SPEC §5: the energies are the robot's at each cell; at the start all of E_eps and E_kappa.
+  const auto& first = j["steps"][0];
+  EXPECT_EQ(first["motion_energy_left"], 17);
+  EXPECT_EQ(first["service_energy_left"], 5);
+  EXPECT_EQ(first["energy_left"], 22);
+  for (const auto& step : j["steps"])
+    EXPECT_EQ(step["energy_left"], step["motion_energy_left"].get<int>() + step["service_energy_left"].get<int>());
+  const auto& last = j["steps"].back();
+  EXPECT_EQ(last["motion_energy_left"], 17 - j["result"]["motion_energy_used"].get<int>());
+  EXPECT_EQ(last["energy_left"],
+            22 - j["result"]["motion_energy_used"].get<int>() - j["result"]["service_energy_used"].get<int>());
+  EXPECT_EQ(j["policy"]["name"], "eisp");
   std::filesystem::remove(trace);
+}
+
+TEST(Docs, OptionTableIsTheRegistry) {
+  // docs/formats.md holds `eisp options` verbatim between its markers.
+  const auto r = test::run_eisp("options");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string doc = test::read_text(std::string(EISP_DOCS) + "/formats.md");
+  const std::string begin = "<!-- options: begin (eisp options) -->\n", end = "<!-- options: end -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), r.out)
+      << "regenerate the table in docs/formats.md with `eisp options`";
+}
+
+TEST(Cli, VersionIsTheCMakeProjectVersion) {
+  const auto r = test::run_eisp("--version");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("eisp ") + EISP_PROJECT_VERSION + "\n");
 }
 
 TEST(Cli, PlanJsonPrintsOneStepRecord) {

@@ -14,5 +14,6 @@ void add_evaluate_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
+void add_options_command(CLI::App& app);
 
 }  // namespace eisp::cli

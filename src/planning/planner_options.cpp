@@ -95,4 +95,19 @@ std::string option_flag(const NumericOption& o) {
   return flag;
 }
 
+std::string options_markdown() {
+  const PlannerOptions defaults;
+  std::string out = "| key | flag | range | default | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& o : numeric_options())
+    out += "| `" + std::string(o.key) + "` | `" + option_flag(o) + "` | " + option_range(o) +
+           (o.whole_number ? ", whole" : "") + " | " + number(defaults.*o.field) + " | " + o.description + " |\n";
+  for (const auto& o : choice_options())
+    out += "| `" + std::string(o.key) + "` | `" + o.flag + "` | " + choice_list(o, ", ") + " | " + defaults.*o.field +
+           " | " + o.description + " |\n";
+  out +=
+      "| (`energy_split.service_energy`) | `--service-energy` | `E_eps >= E_goal` | drawn | fixes `E_kappa` "
+      "instead of drawing it (Alg. 2) |\n";
+  return out;
+}
+
 }  // namespace eisp

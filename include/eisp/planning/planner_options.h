@@ -52,6 +52,8 @@ std::span<const NumericOption> numeric_options();
 std::span<const ChoiceOption> choice_options();
 // Throws InputError(path) unless `value` is one of the option's choices.
 void check_choice(const ChoiceOption& option, const std::string& value, const std::string& path);
+// The option table of docs/formats.md, made from the registry (`eisp options` prints it).
+std::string options_markdown();
 // The choices joined by `separator`, e.g. "bnb|milp|brute".
 std::string choice_list(const ChoiceOption& option, const std::string& separator = "|");
 // Throws InputError("planner.<key>") when `value` is outside the option's range.
