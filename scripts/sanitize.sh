@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 # (GCC bug 105329); the normal build keeps the warning.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEISP_SANITIZE=ON -DEISP_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_FLAGS="-Wno-restrict" >/dev/null
-targets=(eisp_cli test_model test_planners test_mission test_io test_bnb test_errors test_safety)
+targets=(eisp_cli test_model test_planners test_mission test_policies test_io test_bnb test_errors test_safety)
 cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 # Any report fails its test: halt at the first error, leaks included.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
