@@ -71,19 +71,25 @@ void BM_BnbLagrangianBound(benchmark::State& state) {
 }
 BENCHMARK(BM_BnbLagrangianBound)->Args({10, 20})->Args({20, 30})->Args({32, 30})->Unit(benchmark::kMillisecond);
 
-// `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S]`: fixed repeats of one solve, printing nodes,
-// objective, bound and status (for callgrind, which needs a fixed amount of work).
+// `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S [THREADS]]`: fixed repeats of one solve,
+// printing nodes, objective, bound and status (for callgrind, which needs a fixed amount of work).
 int probe(int argc, char** argv) {
   if (argc < 5) return 2;
   const int n = std::atoi(argv[2]), spare = std::atoi(argv[3]), repeats = std::atoi(argv[4]);
   const double limit = argc > 5 ? std::atof(argv[5]) : 600;
+  const int threads = argc > 6 ? std::atoi(argv[6]) : 0;
   const auto step = eisp::first_step(eisp::RuntimeCase::with_spare(n, spare));
   eisp::BnbPlanner planner;
   for (int k = 0; k < repeats; ++k) {
-    const eisp::PlanResult r = planner.solve(step->request(limit));
-    std::printf("%dx%d spare %d: %.3f ms, %lld nodes, J %.6f, bound %.6f, gap %.3f%%, %s\n", n, n, spare, r.solve_ms,
-                static_cast<long long>(r.nodes_explored), r.objective, r.bound,
-                100 * (r.bound - r.objective) / r.objective, std::string(eisp::to_string(r.status)).c_str());
+    eisp::PlanRequest request = step->request(limit);
+    request.threads = threads;
+    const eisp::PlanResult r = planner.solve(request);
+    std::printf(
+        "%dx%d spare %d, %d threads: %.3f ms, %lld nodes (%lld on the longest thread), J %.6f, bound %.6f, "
+        "gap %.3f%%, %s\n",
+        n, n, spare, eisp::BnbPlanner::threads_of(request), r.solve_ms, static_cast<long long>(r.nodes_explored),
+        static_cast<long long>(planner.critical_path_nodes()), r.objective, r.bound,
+        100 * (r.bound - r.objective) / r.objective, std::string(eisp::to_string(r.status)).c_str());
   }
   return 0;
 }

@@ -61,6 +61,15 @@ std::vector<ProductNode> least_energy_path(const ProductDag& dag, ProductNode so
   return path;
 }
 
+bool valid_plan(const ProductDag& dag, ProductNode source, std::span<const ProductNode> path) {
+  if (path.empty() || path.front() != source || !dag.is_goal(path.back())) return false;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const auto succ = dag.successors(path[i - 1]);
+    if (std::find(succ.begin(), succ.end(), path[i]) == succ.end()) return false;
+  }
+  return true;
+}
+
 void finish_result(const PlanRequest& request, const Coverage& coverage, PlanResult& result) {
   result.cells = path_cells(*request.dag, result.path);
   result.objective = coverage.objective(result.cells);

@@ -37,6 +37,12 @@ struct PlanRequest {
   // Optional first incumbent (product nodes from source to a goal node), e.g. the rest of the
   // previous step's plan. Backends may ignore it.
   std::span<const ProductNode> warm_start;
+  // Search threads (bnb); 0 = every core (std::thread::hardware_concurrency). The optimum and
+  // the plan of a proven step do not depend on it.
+  int threads = 0;
+  // Receding horizon (bnb): plan the next `horizon` moves exactly, then a least-energy path to
+  // the goal (a terminal value that keeps the goal reachable); 0 = the whole plan.
+  int horizon = 0;
 };
 
 struct PlanResult {
@@ -70,6 +76,8 @@ std::vector<std::string> planner_names();
 std::vector<CellId> path_cells(const ProductDag& dag, std::span<const ProductNode> path);
 // A least-energy path from `source` to a goal node (always exists in the pruned DAG).
 std::vector<ProductNode> least_energy_path(const ProductDag& dag, ProductNode source);
+// Whether `path` is a plan: from `source` along edges of the DAG to a goal node.
+bool valid_plan(const ProductDag& dag, ProductNode source, std::span<const ProductNode> path);
 // Fills cells and objective of `result` from its path.
 void finish_result(const PlanRequest& request, const Coverage& coverage, PlanResult& result);
 

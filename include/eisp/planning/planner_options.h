@@ -18,6 +18,8 @@ struct PlannerOptions {
   double time_limit_s = 10;           // wall clock per planning step
   double node_limit = 1e12;           // search nodes per planning step (bnb)
   std::string backend = "bnb";        // planner backend name
+  double threads = 0;                 // search threads (bnb), 0 = every core
+  double horizon = 0;                 // receding-horizon moves (bnb), 0 = the whole plan
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }
 };

@@ -2,9 +2,12 @@
 #include "eisp/planning/planners/bnb_bound.h"
 
 #include <algorithm>
+#include <atomic>
+#include <barrier>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <thread>
 
 namespace eisp::bnb_bound {
 
@@ -26,9 +29,43 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
     if (grid.blocked(c) || !(R > 0)) continue;
     for (int d = 0; d <= D; ++d) t.weight[static_cast<std::size_t>(c) * (D + 1) + d] = std::pow(request.lambda, d) * R;
   }
-  t.count.assign(t.weight.size(), 0);
-  t.nearest.assign(static_cast<std::size_t>(grid.size()), static_cast<std::int8_t>(D + 1));
-  t.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
+  t.state.count.assign(t.weight.size(), 0);
+  t.state.nearest.assign(static_cast<std::size_t>(grid.size()), static_cast<std::int8_t>(D + 1));
+  t.state.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
+}
+
+// need_k(x) = min over y within distance k of c of |x - y|_1 + to_goal(y), for k = 0..D, into
+// t.high_need at high cell h: an L1 distance transform (a forward and a backward sweep) from the
+// cells within k of c, whose start values are their energies to the goal.
+void high_need_of(const Grid& grid, const std::vector<int>& to_goal, std::size_t h, BnbPlanner::Tables& t,
+                  std::vector<std::int32_t>& field) {
+  constexpr std::int32_t kFar = 1 << 29;
+  const int rows = grid.rows(), cols = grid.cols(), D = t.D;
+  const std::size_t high = t.high_cells.size();
+  const Cell cc = grid.cell(t.high_cells[h]);
+  for (int k = 0; k <= D; ++k) {
+    field.assign(static_cast<std::size_t>(grid.size()), kFar);
+    for (int r = std::max(0, cc.row - k); r <= std::min(rows - 1, cc.row + k); ++r) {
+      const int span = k - std::abs(r - cc.row);
+      for (int col = std::max(0, cc.col - span); col <= std::min(cols - 1, cc.col + span); ++col) {
+        const CellId y = grid.id(r, col);
+        if (grid.free(y) && to_goal[y] >= 0) field[y] = to_goal[y];
+      }
+    }
+    for (int r = 0; r < rows; ++r)
+      for (int col = 0; col < cols; ++col) {
+        std::int32_t& f = field[static_cast<std::size_t>(r) * cols + col];
+        if (r > 0) f = std::min(f, field[static_cast<std::size_t>(r - 1) * cols + col] + 1);
+        if (col > 0) f = std::min(f, field[static_cast<std::size_t>(r) * cols + col - 1] + 1);
+      }
+    for (int r = rows - 1; r >= 0; --r)
+      for (int col = cols - 1; col >= 0; --col) {
+        std::int32_t& f = field[static_cast<std::size_t>(r) * cols + col];
+        if (r + 1 < rows) f = std::min(f, field[static_cast<std::size_t>(r + 1) * cols + col] + 1);
+        if (col + 1 < cols) f = std::min(f, field[static_cast<std::size_t>(r) * cols + col + 1] + 1);
+      }
+    for (CellId x = 0; x < grid.size(); ++x) t.high_need[(x * high + h) * (D + 1) + k] = std::min(field[x], kFar);
+  }
 }
 
 // Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
@@ -69,21 +106,9 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
       if (t.high_index[term.cell] >= 0) t.near_high[v] = 1;
   // need[h][x][d] = min over y within d of c_h of |x - y|_1 + energy_to_goal(y): a lower bound
   // on the energy a plan from x needs to see c_h from distance d (moves cost >= 1).
-  const auto& to_goal = dag.energy_to_goal();
-  constexpr int kFar = 1 << 29;
-  t.high_need.assign(t.high_cells.size() * static_cast<std::size_t>(cells) * (D + 1), kFar);
-  for (std::size_t h = 0; h < t.high_cells.size(); ++h) {
-    const CellId c = t.high_cells[h];
-    for (CellId y = 0; y < cells; ++y) {
-      const int d = grid.manhattan(c, y);
-      if (d > D || grid.blocked(y) || to_goal[y] < 0) continue;
-      for (CellId x = 0; x < cells; ++x) {
-        std::int32_t* need = &t.high_need[(x * t.high_cells.size() + h) * (D + 1)];
-        const int e = grid.manhattan(x, y) + to_goal[y];
-        for (int k = d; k <= D; ++k) need[k] = std::min(need[k], e);
-      }
-    }
-  }
+  t.high_need.resize(t.high_cells.size() * static_cast<std::size_t>(cells) * (D + 1));
+  std::vector<std::int32_t> field;
+  for (std::size_t h = 0; h < t.high_cells.size(); ++h) high_need_of(grid, dag.energy_to_goal(), h, t, field);
 }
 
 // The cells a move credits. For a move into z in direction m from y, y entered in direction s
@@ -94,19 +119,25 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
 // d of c. Every level a path reaches (its least distance to c, and the levels between it and
 // its first view) is credited at least once, at the move that first reaches it, so the credits
 // bound J; loops credit a level again.
+// The free cells c within D of z are enumerated by geometry (not only the rewarding ones: a cell
+// without reward has Delta = 0, so its credits add nothing), so that the lists depend on the grid
+// alone.
 template <class F>
-void for_each_credit(const Grid& grid, const BnbPlanner::Tables& t, CellId z, int m, int s, F&& f) {
+void for_each_credit(const Grid& grid, int D, CellId z, int m, int s, F&& f) {
   const Cell zc = grid.cell(z);
   const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
   const bool has_p = s != kNoSlot;
   const int pr = has_p ? yr - kRowStep[s] : 0, pcol = has_p ? ycol - kColStep[s] : 0;
-  for (const CoverageTerm& term : t.coverage.seen_from(z)) {
-    const CellId c = term.cell;
-    const Cell cc = grid.cell(c);
-    const int d = term.distance;
-    if (std::abs(cc.row - yr) + std::abs(cc.col - ycol) != d + 1) continue;
-    if (has_p && std::abs(cc.row - pr) + std::abs(cc.col - pcol) != d + 2) continue;
-    f(c, d);
+  for (int r = std::max(0, zc.row - D); r <= std::min(grid.rows() - 1, zc.row + D); ++r) {
+    const int span = D - std::abs(r - zc.row);
+    for (int col = std::max(0, zc.col - span); col <= std::min(grid.cols() - 1, zc.col + span); ++col) {
+      const CellId c = grid.id(r, col);
+      const int d = std::abs(r - zc.row) + std::abs(col - zc.col);
+      if (grid.blocked(c)) continue;
+      if (std::abs(r - yr) + std::abs(col - ycol) != d + 1) continue;
+      if (has_p && std::abs(r - pr) + std::abs(col - pcol) != d + 2) continue;
+      f(c, d);
+    }
   }
 }
 
@@ -126,30 +157,30 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
   return t.weight[base + d] - (d < t.D ? t.weight[base + d + 1] : 0.0);
 }
 
-// The levels each move credits, as indices c * (D + 1) + d, once per step, and the moves' gains
-// at the current multipliers (build_move_gains, fused).
-void build_credits(const Grid& grid, BnbPlanner::Tables& t) {
+// The levels each move credits, as indices c * (D + 1) + d. They depend on the grid and D only,
+// so they are kept while those stay the same (between the steps of a mission).
+void build_credits(const PlanRequest& request, BnbPlanner::Tables& t) {
+  const Grid& grid = *request.grid;
   t.delta.resize(t.weight.size());
   for (CellId c = 0; c < grid.size(); ++c)
     for (int d = 0; d <= t.D; ++d) t.delta[static_cast<std::size_t>(c) * (t.D + 1) + d] = level_delta(t, c, d);
+  std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
+  for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
+  for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
+  if (key == t.credits_for && t.credits_D == t.D) return;
   t.credit_first.assign(1, 0);
   t.credit_level.clear();
-  t.move_gain.assign(static_cast<std::size_t>(grid.size()) * 4 * kSlots, 0.0);
-  for (CellId z = 0; z < grid.size(); ++z) {
-    for (int m = 0; m < 4; ++m) {
+  for (CellId z = 0; z < grid.size(); ++z)
+    for (int m = 0; m < 4; ++m)
       for (int s = 0; s < kSlots; ++s) {
-        double gain = 0;
         if (grid.free(z) && move_exists(grid, z, m, s))
-          for_each_credit(grid, t, z, m, s, [&](CellId c, int d) {
-            const auto level = static_cast<std::int32_t>(c * (t.D + 1) + d);
-            t.credit_level.push_back(level);
-            gain += t.delta[level] - t.nu[level];
+          for_each_credit(grid, t.D, z, m, s, [&](CellId c, int d) {
+            t.credit_level.push_back(static_cast<std::int32_t>(c * (t.D + 1) + d));
           });
-        t.move_gain[t.credit_first.size() - 1] = gain;
         t.credit_first.push_back(static_cast<std::int32_t>(t.credit_level.size()));
       }
-    }
-  }
+  t.credits_for = std::move(key);
+  t.credits_D = t.D;
 }
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
@@ -164,31 +195,83 @@ void build_move_gains(BnbPlanner::Tables& t) {
   }
 }
 
+// One node of the backward DP over (node, direction into its cell): the best sum of move gains
+// from v to a goal node, per slot, from its successors' (which have higher indices).
+void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
+  double* out = &t.to_go[static_cast<std::size_t>(v) * kSlots];
+  std::fill(out, out + kSlots, 0.0);
+  if (dag.is_goal(v)) return;
+  std::fill(out, out + kSlots, kNegInf);
+  const CellId y = dag.cell(v);
+  for (ProductNode w : dag.successors(v)) {
+    const CellId z = dag.cell(w);
+    const int m = move_direction(y, z, t.cols);
+    const double rest = t.to_go[static_cast<std::size_t>(w) * kSlots + m];
+    const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots];
+    for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest);
+  }
+}
+
+// DAGs with more nodes than this from the source run their DP on every thread (below it, the
+// threads' start costs more than they save).
+constexpr std::int64_t kParallelDpNodes = 200000;
+
+// The DP level by level on `threads` threads: nodes are numbered by decreasing energy and every
+// edge lowers it, so the nodes of one energy are independent and their successors are done.
+bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode source, int threads,
+                    Clock::time_point deadline) {
+  std::vector<ProductNode> first{source};  // levels [first[k], first[k + 1])
+  for (ProductNode v = source + 1; v < dag.node_count(); ++v)
+    if (dag.energy(v) != dag.energy(v - 1)) first.push_back(v);
+  first.push_back(dag.node_count());
+  std::atomic<bool> late = false;
+  std::ptrdiff_t level = static_cast<std::ptrdiff_t>(first.size()) - 2;
+  std::barrier sync(threads, [&]() noexcept {
+    --level;
+    if (Clock::now() > deadline) late = true;
+  });
+  const auto work = [&](int i) {
+    while (level >= 0 && !late) {
+      const ProductNode a = first[level], n = first[level + 1] - a;
+      for (ProductNode v = a + n * i / threads; v < a + n * (i + 1) / threads; ++v) to_go_of(dag, t, v);
+      sync.arrive_and_wait();
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
+    work(0);
+  }
+  return !late;
+}
+
 // Backward DP over (node, direction into its cell): the best sum of move gains to a goal node.
 // Indices increase along edges, so one sweep from the last node down to the source suffices.
-void build_to_go(const PlanRequest& request, BnbPlanner::Tables& t) {
+bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   const ProductDag& dag = *request.dag;
-  t.to_go.resize(static_cast<std::size_t>(dag.node_count()) * kSlots);
-  for (ProductNode v = dag.node_count() - 1; v >= request.source; --v) {
-    double* out = &t.to_go[static_cast<std::size_t>(v) * kSlots];
-    std::fill(out, out + kSlots, 0.0);
-    if (dag.is_goal(v)) continue;
-    std::fill(out, out + kSlots, kNegInf);
-    const CellId y = dag.cell(v);
-    for (ProductNode w : dag.successors(v)) {
-      const CellId z = dag.cell(w);
-      const int m = move_direction(y, z, t.cols);
-      const double rest = t.to_go[static_cast<std::size_t>(w) * kSlots + m];
-      const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots];
-      for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest);
+  const auto start = Clock::now();
+  const std::size_t size = static_cast<std::size_t>(dag.node_count()) * kSlots;
+  if (t.to_go_size < size) {
+    t.to_go.reset(new double[size]);
+    t.to_go_size = size;
+  }
+  bool done = true;
+  if (t.threads > 1 && dag.node_count() - request.source > kParallelDpNodes) {
+    done = parallel_to_go(dag, t, request.source, t.threads, deadline);
+  } else {
+    for (ProductNode v = dag.node_count() - 1; v >= request.source && done; --v) {
+      to_go_of(dag, t, v);
+      done = (v & 4095) != 0 || Clock::now() <= deadline;
     }
   }
+  t.dp_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return done;
 }
 
 // nu_prefix[c][k] = sum of nu(c, l) over l < k: the Lagrange share of the levels of c a state
 // whose nearest distance to c is k has not reached.
 void build_prefix(BnbPlanner::Tables& t) {
-  const int D = t.D, cells = static_cast<int>(t.nearest.size());
+  const int D = t.D, cells = static_cast<int>(t.state.nearest.size());
   t.nu_prefix.assign(static_cast<std::size_t>(cells) * (D + 2), 0.0);
   for (CellId c = 0; c < cells; ++c)
     for (int l = 0; l <= D; ++l)
@@ -198,7 +281,7 @@ void build_prefix(BnbPlanner::Tables& t) {
 
 // Least distance of each cell to the source's cell (D + 1 beyond D): the levels the root has.
 std::vector<std::int8_t> root_nearest(const PlanRequest& request, const BnbPlanner::Tables& t) {
-  std::vector<std::int8_t> nearest(t.nearest.size(), static_cast<std::int8_t>(t.D + 1));
+  std::vector<std::int8_t> nearest(t.state.nearest.size(), static_cast<std::int8_t>(t.D + 1));
   const CellId r = request.dag->cell(request.source);
   for (const CoverageTerm& term : t.coverage.seen_from(r)) nearest[term.cell] = static_cast<std::int8_t>(term.distance);
   return nearest;
@@ -240,13 +323,13 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const
 
 }  // namespace
 
-void rebuild(const PlanRequest& request, BnbPlanner::Tables& t) {
+bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_prefix(t);
   build_move_gains(t);
-  build_to_go(request, t);
+  return build_to_go(request, t, deadline);
 }
 
-void build(const PlanRequest& request, BnbPlanner::Tables& t) {
+bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_terms(request, t);
   build_high(request, t);
   // Levels the root has already reached are never reached again: their credits are pure
@@ -257,9 +340,10 @@ void build(const PlanRequest& request, BnbPlanner::Tables& t) {
   for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
     for (int l = t.high_index[c] >= 0 ? 0 : nearest[c]; l <= t.D; ++l)
       t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = level_delta(t, c, l);
-  build_credits(*request.grid, t);
+  build_credits(request, t);
+  build_move_gains(t);
   build_prefix(t);
-  build_to_go(request, t);
+  return Clock::now() <= deadline && build_to_go(request, t, deadline);
 }
 
 double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
@@ -277,7 +361,8 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   constexpr double kFirstTheta = 4.0;
   constexpr int kStall = 5;
   constexpr double kMinTheta = 1e-4;
-  constexpr double kClose = 1e-4;  // stop when the bound is this close to the target (relative)
+  constexpr double kClose = 1e-4;     // stop when the bound is this close to the target (relative)
+  constexpr double kDpMargin = 1.25;  // a DP may take this much longer than the last one
   const auto nearest = root_nearest(request, t);
   const int D = t.D, cells = static_cast<int>(nearest.size());
   std::vector<double> best_nu = t.nu;
@@ -286,7 +371,14 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   int stall = 0;
   std::vector<std::int32_t> credits(t.nu.size(), 0);
   std::vector<ProductNode> plan;
-  for (int it = 0; it < iterations && std::chrono::steady_clock::now() < deadline; ++it) {
+  // An iteration ends with a DP (and the descent, if it ends above the best, with another one to
+  // restore the best multipliers): it starts only if both are expected to end in time.
+  const auto dp_fits = [&](double dps) {
+    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(dps * kDpMargin * t.dp_seconds)) <=
+           deadline;
+  };
+  for (int it = 0; it < iterations && dp_fits(2); ++it) {
     const double L = root_bound(request, t, nearest);
     if (L < best - 1e-12) {
       best = L;
@@ -318,6 +410,8 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
     rebuild(request, t);
   }
   if (t.nu != best_nu) {
+    // Without time to restore them, the current multipliers bound just as validly (less tightly).
+    if (!dp_fits(1)) return root_bound(request, t, nearest);
     t.nu = std::move(best_nu);
     rebuild(request, t);
   }

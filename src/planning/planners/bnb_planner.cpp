@@ -4,10 +4,13 @@
 #include "eisp/planning/planners/bnb_planner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "eisp/planning/planners/bnb_bound.h"
 #include "eisp/rng.h"
@@ -28,23 +31,53 @@ constexpr double kAspiration = 0.5;
 constexpr double kAspirationLater = 0.25;  // after a failed pass: the optimum is nearer the incumbent
 constexpr double kAspirationMinGap = 2e-3;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+// Plans within this (relative) of the proven optimum are ties, broken by the search's order.
+constexpr double kTieTolerance = 3e-9;
+// Subtrees per thread of a parallel pass (more: finer balance, fewer shared table entries).
+constexpr std::size_t kItemsPerThread = 64;
 
 void prepare_seen(const Grid& grid, BnbPlanner::Tables& t) {
-  t.seen.reset(grid.size());
-  t.path_set.assign(t.seen.words(), 0);
+  BnbPlanner::SearchState& s = t.state;
+  s.seen.reset(grid.size());
+  s.path_set.assign(s.seen.words(), 0);
   const std::size_t keys = 2 * static_cast<std::size_t>(grid.size());
   if (t.cell_key.size() != keys) {
     t.cell_key.resize(keys);
     for (std::size_t i = 0; i < keys; ++i) t.cell_key[i] = derive_seed(0x5eed, i);
   }
-  t.visits.assign(static_cast<std::size_t>(grid.size()), 0);
+  s.visits.assign(static_cast<std::size_t>(grid.size()), 0);
 }
+
+// What the threads of a parallel pass share: the incumbent, the node count and the stop.
+struct Shared {
+  std::atomic<double> best{kNegInf};
+  std::mutex mutex;  // guards best_path (and best's updates)
+  std::vector<ProductNode> best_path;
+  std::atomic<std::int64_t> nodes{0};
+  std::atomic<bool> stop{false};
+  std::atomic<PlanStatus> status{PlanStatus::optimal};
+  void offer(double J, const std::vector<ProductNode>& path) {
+    const std::lock_guard lock(mutex);
+    if (J <= best.load(std::memory_order_relaxed)) return;
+    best_path = path;
+    best.store(J, std::memory_order_relaxed);
+  }
+};
+
+// A subtree of a parallel pass: the moves from the root to its node, its slot, J and bound.
+struct Item {
+  std::vector<ProductNode> prefix;
+  int slot;
+  double J;
+  double bound;
+};
 
 // The DFS. Coverage is exact: count[c][d] path cells at distance d of c, nearest[c] the least
 // such d; a move adds its terms and returns the increase of J, undo removes them again.
 struct Search {
   const ProductDag& dag;
-  BnbPlanner::Tables& t;
+  const BnbPlanner::Tables& t;
+  BnbPlanner::SearchState& s;
   const std::vector<int>& to_goal;
   Clock::time_point deadline;
   std::int64_t node_limit;
@@ -58,33 +91,37 @@ struct Search {
   // Running sums over the ordinary (not high) cells with R > 0:
   double ordinary_left = 0;  // R(c) - current(c): what is left of them
   double unreached_nu = 0;   // nu_prefix(c, nearest(c)): the shares of their unreached levels
+  // In a parallel pass: what the threads share (the incumbent is there, not in best_path).
+  Shared* shared = nullptr;
+  std::int64_t flushed = 0;    // nodes already added to shared->nodes
+  bool stop_at_first = false;  // stop at the first plan found (the deterministic pick)
 
   double nu_before(CellId c, int d) const { return t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + d]; }
   // The two running sums from scratch (after the multipliers changed).
   void recount(std::span<const double> rewards) {
     ordinary_left = unreached_nu = 0;
-    for (CellId c = 0; c < static_cast<CellId>(t.nearest.size()); ++c) {
+    for (CellId c = 0; c < static_cast<CellId>(s.nearest.size()); ++c) {
       if (t.high_index[c] >= 0 || !(rewards[c] > 0)) continue;
-      ordinary_left += rewards[c] - t.current[c];
-      unreached_nu += nu_before(c, t.nearest[c]);
+      ordinary_left += rewards[c] - s.current[c];
+      unreached_nu += nu_before(c, s.nearest[c]);
     }
   }
 
-  double current(CellId c) const { return t.current[c]; }
+  double current(CellId c) const { return s.current[c]; }
   double apply(CellId z) {
     double gain = 0;
     for (const CoverageTerm& term : t.coverage.seen_from(z)) {
       const CellId c = term.cell;
       const int d = term.distance;
-      if (t.count[static_cast<std::size_t>(c) * (t.D + 1) + d]++ == 0 && d < t.nearest[c]) {
-        const double delta = term.weight - t.current[c];
+      if (s.count[static_cast<std::size_t>(c) * (t.D + 1) + d]++ == 0 && d < s.nearest[c]) {
+        const double delta = term.weight - s.current[c];
         gain += delta;
         if (t.high_index[c] < 0) {
           ordinary_left -= delta;
-          unreached_nu -= nu_before(c, t.nearest[c]) - nu_before(c, d);
+          unreached_nu -= nu_before(c, s.nearest[c]) - nu_before(c, d);
         }
-        t.current[c] = term.weight;
-        t.nearest[c] = static_cast<std::int8_t>(d);
+        s.current[c] = term.weight;
+        s.nearest[c] = static_cast<std::int8_t>(d);
       }
     }
     return gain;
@@ -94,16 +131,16 @@ struct Search {
       const CellId c = term.cell;
       const int d = term.distance;
       const std::size_t base = static_cast<std::size_t>(c) * (t.D + 1);
-      if (--t.count[base + d] == 0 && d == t.nearest[c]) {
+      if (--s.count[base + d] == 0 && d == s.nearest[c]) {
         int e = d + 1;
-        while (e <= t.D && t.count[base + e] == 0) ++e;
-        t.nearest[c] = static_cast<std::int8_t>(e);
+        while (e <= t.D && s.count[base + e] == 0) ++e;
+        s.nearest[c] = static_cast<std::int8_t>(e);
         const double now = e <= t.D ? t.weight[base + e] : 0.0;
         if (t.high_index[c] < 0) {
-          ordinary_left += t.current[c] - now;
+          ordinary_left += s.current[c] - now;
           unreached_nu += nu_before(c, e) - nu_before(c, d);
         }
-        t.current[c] = now;
+        s.current[c] = now;
       }
     }
   }
@@ -120,10 +157,10 @@ struct Search {
       const CellId c = t.high_cells[h];
       const std::int32_t* need = &t.high_need[(x * t.high_cells.size() + h) * (t.D + 1)];
       int d = 0;
-      while (d < t.nearest[c] && need[d] > e) ++d;
-      if (d >= t.nearest[c]) continue;
+      while (d < s.nearest[c] && need[d] > e) ++d;
+      if (d >= s.nearest[c]) continue;
       sum.capacity += t.weight[static_cast<std::size_t>(c) * (t.D + 1) + d] - current(c);
-      sum.nu += nu_before(c, t.nearest[c]) - nu_before(c, d);
+      sum.nu += nu_before(c, s.nearest[c]) - nu_before(c, d);
     }
     return sum;
   }
@@ -134,12 +171,12 @@ struct Search {
     ordinary = nu_taken = 0;
     for (const CoverageTerm& term : t.coverage.seen_from(z)) {
       const CellId c = term.cell;
-      const double g = term.weight - t.current[c];
+      const double g = term.weight - s.current[c];
       if (!(g > 0)) continue;
       gain += g;
       if (t.high_index[c] < 0) {
         ordinary += g;
-        nu_taken += nu_before(c, t.nearest[c]) - nu_before(c, term.distance);
+        nu_taken += nu_before(c, s.nearest[c]) - nu_before(c, term.distance);
       }
     }
     return gain;
@@ -159,18 +196,18 @@ struct Search {
     for (const CoverageTerm& term : t.coverage.seen_from(z)) {
       if (changed == kMax) break;
       const CellId c = term.cell;
-      if (t.high_index[c] < 0 || term.weight <= t.current[c]) continue;
+      if (t.high_index[c] < 0 || term.weight <= s.current[c]) continue;
       cell[changed] = c;
-      old_nearest[changed] = t.nearest[c];
-      old[changed++] = t.current[c];
-      t.current[c] = term.weight;
-      t.nearest[c] = static_cast<std::int8_t>(term.distance);
+      old_nearest[changed] = s.nearest[c];
+      old[changed++] = s.current[c];
+      s.current[c] = term.weight;
+      s.nearest[c] = static_cast<std::int8_t>(term.distance);
     }
     const double b = bound(w, slot, J, left, nu);
     while (changed > 0) {
       --changed;
-      t.current[cell[changed]] = old[changed];
-      t.nearest[cell[changed]] = old_nearest[changed];
+      s.current[cell[changed]] = old[changed];
+      s.nearest[cell[changed]] = old_nearest[changed];
     }
     return b;
   }
@@ -190,23 +227,59 @@ struct Search {
   std::uint64_t set_hash = 0;
   void flip_cell(CellId x) {
     set_hash ^= t.cell_key[2 * static_cast<std::size_t>(x)];
-    t.path_set[static_cast<std::size_t>(x) >> 6] ^= std::uint64_t{1} << (x & 63);
+    s.path_set[static_cast<std::size_t>(x) >> 6] ^= std::uint64_t{1} << (x & 63);
   }
   void enter_cell(CellId x) {
-    if (t.visits[x]++ == 0) flip_cell(x);
+    if (s.visits[x]++ == 0) flip_cell(x);
   }
   void leave_cell(CellId x) {
-    if (--t.visits[x] == 0) flip_cell(x);
+    if (--s.visits[x] == 0) flip_cell(x);
   }
 
   // A pass of the search may be given a floor above the incumbent (aspiration, see solve): it
   // then explores only what could beat max(best, floor).
   double floor = kNegInf;
-  bool improves(double bound) const { return bound > std::max(best, floor) + 1e-9 * std::max(1.0, std::abs(best)); }
+  bool improves(double bound) const {
+    const double b = shared ? std::max(best, shared->best.load(std::memory_order_relaxed)) : best;
+    return bound > std::max(b, floor) + 1e-9 * std::max(1.0, std::abs(b));
+  }
 
   void stop(PlanStatus why) {
     stopped = true;
     status = why;
+    if (shared) {
+      shared->status.store(why);
+      shared->stop.store(true);
+    }
+  }
+  // A plan better than best: `path` ends at a goal node with coverage J.
+  void record(double J) {
+    best = J;
+    if (shared)
+      shared->offer(J, path);
+    else
+      best_path.assign(path.begin(), path.end());
+    if (stop_at_first) stop(PlanStatus::optimal);
+  }
+  // Every 1024 nodes: the clock, and in a parallel pass the shared node count and stop.
+  void poll() {
+    if (Clock::now() > deadline) return stop(PlanStatus::time_limit);
+    if (!shared) return;
+    const std::int64_t total = shared->nodes.fetch_add(nodes - flushed) + (nodes - flushed);
+    flushed = nodes;
+    if (total > node_limit) return stop(PlanStatus::node_limit);
+    if (shared->stop.load()) {
+      stopped = true;
+      status = shared->status.load();
+    }
+  }
+  // Counts a node; false when the search must stop.
+  bool count_node() {
+    if (++nodes > node_limit && !shared)
+      stop(PlanStatus::node_limit);
+    else if ((nodes & 1023) == 0)
+      poll();
+    return !stopped;
   }
 
   struct Child {
@@ -218,21 +291,12 @@ struct Search {
 
   // v: the last node of `path`, its last moves in `slot`, J the coverage of `path`.
   void visit(ProductNode v, int slot, double J) {
-    if (++nodes > node_limit)
-      stop(PlanStatus::node_limit);
-    else if ((nodes & 1023) == 0) {
-      const auto now = Clock::now();
-      if (now > deadline) stop(PlanStatus::time_limit);
-    }
-    if (stopped) {
+    if (!count_node()) {
       open_bound = std::max(open_bound, bound(v, slot, J));
       return;
     }
     if (dag.is_goal(v)) {
-      if (J > best) {
-        best = J;
-        best_path.assign(path.begin(), path.end());
-      }
+      if (J > best) record(J);
       return;
     }
     const CellId x = dag.cell(v);
@@ -240,10 +304,39 @@ struct Search {
     // than a table look-up (a cache miss).
     const bool use_seen = dag.energy(v) - to_goal[x] >= kSeenMinSpare && dag.energy(v) <= BnbSeenTable::kMaxEnergy;
     const std::uint64_t key = set_hash ^ t.cell_key[2 * static_cast<std::size_t>(x) + 1];
-    if (use_seen && t.seen.finished(key, x, t.path_set.data(), dag.energy(v))) return;
-    // Children with their exact gains, explored in decreasing order of bound: the first dive
-    // follows the bound and gives a strong incumbent.
+    if (use_seen && s.seen.finished(key, x, s.path_set.data(), dag.energy(v))) return;
     Child child[4];
+    const int n = children(v, slot, J, child);
+    for (int i = 0; i < n; ++i) {
+      if (stopped) {
+        open_bound = std::max(open_bound, child[i].bound);
+        continue;
+      }
+      if (!improves(child[i].bound)) break;
+      descend(child[i], [&] { visit(child[i].node, child[i].slot, J + child[i].gain); });
+    }
+    // Only finished states go into the table (a state on the stack is still being explored):
+    // by induction on finishing order, a pruned repeat never hides a better plan.
+    if (!stopped && use_seen) s.seen.insert(key, x, s.path_set.data(), dag.energy(v));
+  }
+  // Runs f with `c` appended to the path (its coverage applied), then restores the state.
+  template <class F>
+  void descend(const Child& c, F&& f) {
+    const CellId z = dag.cell(c.node);
+    apply(z);
+    enter_cell(z);
+    path.push_back(c.node);
+    f();
+    path.pop_back();
+    leave_cell(z);
+    undo(z);
+  }
+
+  // The children of v (the last node of `path`, J its coverage) that may improve, with their
+  // exact gains, in decreasing order of bound (the first dive follows the bound and gives a
+  // strong incumbent). Returns their number.
+  int children(ProductNode v, int slot, double J, Child* child) {
+    const CellId x = dag.cell(v);
     int n = 0;
     // A cheap bound first: the move's credits instead of its exact gain, and the parent's shares,
     // what is left and the high cells' reach (which only shrinks along moves: need() is monotone)
@@ -260,7 +353,7 @@ struct Search {
         continue;
       }
       if (dag.energy(w) - to_goal[z] >= kSeenMinSpare && dag.energy(w) <= BnbSeenTable::kMaxEnergy)
-        t.seen.prefetch(set_hash ^ (t.visits[z] == 0 ? t.cell_key[2 * static_cast<std::size_t>(z)] : 0) ^
+        s.seen.prefetch(set_hash ^ (s.visits[z] == 0 ? t.cell_key[2 * static_cast<std::size_t>(z)] : 0) ^
                         t.cell_key[2 * static_cast<std::size_t>(z) + 1]);
       double ordinary = 0, nu_taken = 0;
       const double gain = gain_of(z, ordinary, nu_taken);
@@ -269,24 +362,40 @@ struct Search {
       for (; i > 0 && child[i - 1].bound < c.bound; --i) child[i] = child[i - 1];
       child[i] = c;
     }
-    for (int i = 0; i < n; ++i) {
-      if (stopped) {
-        open_bound = std::max(open_bound, child[i].bound);
-        continue;
-      }
-      if (!improves(child[i].bound)) break;
-      const CellId z = dag.cell(child[i].node);
-      apply(z);
-      enter_cell(z);
-      path.push_back(child[i].node);
-      visit(child[i].node, child[i].slot, J + child[i].gain);
-      path.pop_back();
-      leave_cell(z);
-      undo(z);
+    return n;
+  }
+
+  // The subtrees of a parallel pass: the nodes `depth` moves below v (the last node of `path`)
+  // that may improve, in the order the search would visit them (goal nodes met on the way are
+  // plans, recorded at once).
+  void split(ProductNode v, int slot, double J, int depth, std::vector<Item>& out) {
+    ++nodes;
+    if (dag.is_goal(v)) {
+      if (J > best) record(J);
+      return;
     }
-    // Only finished states go into the table (a state on the stack is still being explored):
-    // by induction on finishing order, a pruned repeat never hides a better plan.
-    if (!stopped && use_seen) t.seen.insert(key, x, t.path_set.data(), dag.energy(v));
+    if (depth == 0) {
+      out.push_back({{path.begin() + 1, path.end()}, slot, J, bound(v, slot, J)});
+      return;
+    }
+    Child child[4];
+    const int n = children(v, slot, J, child);
+    for (int i = 0; i < n && improves(child[i].bound); ++i)
+      descend(child[i], [&] { split(child[i].node, child[i].slot, J + child[i].gain, depth - 1, out); });
+  }
+  // Searches one subtree of a parallel pass (the root applied).
+  void search_item(const Item& item) {
+    for (ProductNode v : item.prefix) {
+      apply(dag.cell(v));
+      enter_cell(dag.cell(v));
+      path.push_back(v);
+    }
+    visit(item.prefix.back(), item.slot, item.J);
+    for (auto it = item.prefix.rbegin(); it != item.prefix.rend(); ++it) {
+      path.pop_back();
+      leave_cell(dag.cell(*it));
+      undo(dag.cell(*it));
+    }
   }
 
   // A greedy dive from v (the last node of `path`): always the child of highest bound, down to a
@@ -294,11 +403,7 @@ struct Search {
   // against the node limit; at the limit the dive is abandoned.
   void dive(ProductNode v, int slot, double J) {
     const std::size_t depth = path.size();
-    while (!dag.is_goal(v) && !stopped) {
-      if (++nodes > node_limit) {
-        stop(PlanStatus::node_limit);
-        break;
-      }
+    while (!dag.is_goal(v) && count_node()) {
       Child pick{kNoNode, 0, 0, kNegInf};
       for (ProductNode w : dag.successors(v)) {
         const CellId z = dag.cell(w);
@@ -312,10 +417,7 @@ struct Search {
       path.push_back(pick.node);
       v = pick.node, slot = pick.slot, J += pick.gain;
     }
-    if (!stopped && J > best) {
-      best = J;
-      best_path.assign(path.begin(), path.end());
-    }
+    if (!stopped && J > best) record(J);
     while (path.size() > depth) {
       undo(dag.cell(path.back()));
       path.pop_back();
@@ -344,16 +446,14 @@ struct Search {
     while (!level.empty() && !stopped) {
       candidates.clear();
       for (const std::int32_t index : level) {
+        if (Clock::now() > deadline) stop(PlanStatus::time_limit);  // replaying a long trail takes time
+        if (stopped) break;
         trail.clear();
         for (std::int32_t i = index; pool[i].parent >= 0; i = pool[i].parent) trail.push_back(pool[i].node);
         for (auto it = trail.rbegin(); it != trail.rend(); ++it) apply(dag.cell(*it));
         const Entry from = pool[index];
         for (ProductNode w : dag.successors(from.node)) {
-          if (++nodes > node_limit)
-            stop(PlanStatus::node_limit);
-          else if ((nodes & 1023) == 0 && Clock::now() > deadline)
-            stop(PlanStatus::time_limit);
-          if (stopped) break;
+          if (!count_node()) break;
           const CellId z = dag.cell(w);
           const int m = move_direction(dag.cell(from.node), z, t.cols);
           double ordinary = 0, nu_taken = 0;
@@ -390,22 +490,19 @@ struct Search {
 
   // The coverage of a complete plan, or -inf if it is not a plan from `source` to a goal node.
   double evaluate(std::span<const ProductNode> plan, ProductNode source) {
-    if (plan.empty() || plan.front() != source || !dag.is_goal(plan.back())) return kNegInf;
-    for (std::size_t i = 1; i < plan.size(); ++i) {
-      const auto succ = dag.successors(plan[i - 1]);
-      if (std::find(succ.begin(), succ.end(), plan[i]) == succ.end()) return kNegInf;
-    }
+    if (!valid_plan(dag, source, plan)) return kNegInf;
     double J = 0;
     for (ProductNode v : plan) J += apply(dag.cell(v));
     for (ProductNode v : plan) undo(dag.cell(v));
     return J;
   }
-  // Aspiration passes from the root (applied, J0 its coverage; `upper` a proven bound): while the
+  // Aspiration passes (run_pass searches from the root; `upper` is a proven bound): while the
   // gap between the incumbent and `upper` is large, search only for plans above a floor halfway
   // between them. A pass that finds one ends as a plain search (its floor is then below the
   // incumbent): the optimum. A pass that completes without one proves that no plan exceeds the
   // floor, which becomes `upper`.
-  void passes(ProductNode source, double J0, double& upper) {
+  template <class RunPass>
+  void passes(double& upper, RunPass&& run_pass) {
     int pass = 0;
     while (!stopped) {
       const double tolerance = 1e-9 * std::max(1.0, std::abs(best));
@@ -413,18 +510,44 @@ struct Search {
       if (gap <= tolerance) break;
       const double share = pass++ == 0 ? kAspiration : kAspirationLater;
       floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
-      visit(source, kNoSlot, J0);
-      t.seen.next_generation();  // its entries were finished under the floor
+      run_pass();  // its table entries are forgotten after it: they were finished under the floor
       if (stopped || best > floor) break;
       upper = floor;
     }
+  }
+  void passes(ProductNode source, double J0, double& upper) {
+    passes(upper, [&] {
+      visit(source, kNoSlot, J0);
+      s.seen.next_generation();
+    });
+  }
+  // After a proof that no plan beats `best`: the plan returned is the first one within
+  // kTieTolerance of it in the search's own order (fixed by the tables, not by the threads
+  // that made the proof), so that a proven step's plan does not depend on the thread count.
+  // If the limits stop it first, the proof's plan stays.
+  void pick(ProductNode source, double J0) {
+    const double proven = best;
+    std::vector<ProductNode> proof_plan = best_path;
+    best = floor = proven - kTieTolerance * std::max(1.0, std::abs(proven));
+    stop_at_first = true;
+    s.seen.next_generation();
+    visit(source, kNoSlot, J0);
+    s.seen.next_generation();
+    stop_at_first = false;
+    if (status != PlanStatus::optimal || best <= floor) {
+      best = proven;
+      best_path = std::move(proof_plan);
+    }
+    stopped = false;
+    status = PlanStatus::optimal;
+    floor = open_bound = kNegInf;
   }
   // Undoes a stop (of a node budget below the request's): the next passes start afresh.
   void resume() {
     stopped = false;
     status = PlanStatus::optimal;
     open_bound = floor = kNegInf;
-    t.seen.next_generation();
+    s.seen.next_generation();
   }
 
   // A plan from the root while the root is applied: its J from a clean state.
@@ -442,28 +565,139 @@ struct Search {
   }
 };
 
+// The passes of the second stage on several threads: the root's subtrees `depth` moves down
+// (Item) are searched in their order by whichever thread is free, against a shared incumbent.
+// The calling thread is the first; each other has its own search state.
+class ParallelPasses {
+ public:
+  ParallelPasses(Search& main, std::vector<BnbPlanner::SearchState>& states, int threads, ProductNode source, double J0)
+      : main_(main), source_(source), J0_(J0) {
+    states.resize(static_cast<std::size_t>(threads - 1));
+    for (auto& st : states) {
+      st.count = main.s.count;
+      st.nearest = main.s.nearest;
+      st.current = main.s.current;
+      st.path_set = main.s.path_set;
+      st.visits = main.s.visits;
+      st.seen.reset(static_cast<int>(st.visits.size()));
+      Search w{main.dag, main.t, st, main.to_goal, main.deadline, main.node_limit, main.path, {}};
+      w.ordinary_left = main.ordinary_left;
+      w.unreached_nu = main.unreached_nu;
+      w.set_hash = main.set_hash;
+      others_.push_back(std::move(w));
+    }
+  }
+  void pass() {
+    std::size_t previous = 0;
+    for (int depth = 1; depth <= kMaxDepth; ++depth) {  // deepen until there are enough subtrees
+      items_.clear();
+      main_.split(source_, kNoSlot, J0_, depth, items_);
+      if (items_.size() >= kItemsPerThread * (others_.size() + 1) || (depth > 1 && items_.size() <= previous)) break;
+      previous = items_.size();
+    }
+    Shared shared;
+    shared.best = main_.best;
+    shared.best_path = main_.best_path;
+    const std::int64_t base = main_.nodes;
+    std::atomic<std::size_t> next = 0;
+    const auto work = [&](Search& w) {
+      w.shared = &shared;
+      w.floor = main_.floor;
+      w.best = main_.best;
+      w.nodes = w.flushed = 0;
+      w.node_limit = main_.node_limit - base;
+      w.stopped = false;
+      w.open_bound = kNegInf;
+      for (std::size_t k; (k = next++) < items_.size();) {
+        if (w.stopped)
+          w.open_bound = std::max(w.open_bound, items_[k].bound);
+        else if (w.improves(items_[k].bound))
+          w.search_item(items_[k]);
+      }
+      shared.nodes += w.nodes - w.flushed;
+      w.s.seen.next_generation();
+      w.shared = nullptr;
+    };
+    const std::int64_t main_limit = main_.node_limit;
+    {
+      std::vector<std::jthread> pool;
+      for (Search& w : others_) pool.emplace_back([&] { work(w); });
+      work(main_);
+    }
+    main_.node_limit = main_limit;
+    std::int64_t most = main_.nodes;  // the calling thread's nodes of this pass
+    for (const Search& w : others_) most = std::max(most, w.nodes);
+    longest += most;
+    parallel += shared.nodes.load();
+    main_.nodes = base + shared.nodes.load();
+    main_.stopped = shared.stop.load();
+    main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
+    for (const Search& w : others_) main_.open_bound = std::max(main_.open_bound, w.open_bound);
+    if (shared.best.load() > main_.best) {
+      main_.best = shared.best.load();
+      main_.best_path = std::move(shared.best_path);
+    }
+  }
+
+  // Nodes of the passes, and of their busiest threads (summed over the passes).
+  std::int64_t parallel = 0, longest = 0;
+
+ private:
+  static constexpr int kMaxDepth = 24;
+
+  Search& main_;
+  ProductNode source_;
+  double J0_;
+  std::vector<Search> others_;
+  std::vector<Item> items_;
+};
+
+// For a step whose bound tables were not done in time: the better of the warm start and a
+// least-energy path, bounded by every cell's best weight.
+PlanResult untimely_result(const PlanRequest& request, const Coverage& coverage) {
+  PlanResult result;
+  result.path = least_energy_path(*request.dag, request.source);
+  result.status = PlanStatus::fallback;
+  const auto& warm = request.warm_start;
+  if (valid_plan(*request.dag, request.source, warm) &&
+      coverage.objective(path_cells(*request.dag, warm)) > coverage.objective(path_cells(*request.dag, result.path))) {
+    result.path.assign(warm.begin(), warm.end());
+    result.status = PlanStatus::time_limit;
+  }
+  result.bound = coverage.trivial_bound();
+  finish_result(request, coverage, result);
+  return result;
+}
+
 }  // namespace
+
+int BnbPlanner::threads_of(const PlanRequest& request) {
+  if (request.threads > 0) return request.threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const auto start = Clock::now();
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
-  bnb_bound::build(request, tables_);
+  tables_.threads = threads_of(request);
+  const bool built = bnb_bound::build(request, tables_, deadline);
+  if (!built) {
+    PlanResult result = untimely_result(request, tables_.coverage);
+    result.solve_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return result;
+  }
   prepare_seen(*request.grid, tables_);
 
-  Search search{
-      dag,
-      tables_,
-      dag.energy_to_goal(),
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s)),
-      request.node_limit,
-      {},
-      {}};
+  Search search{dag, tables_, tables_.state, dag.energy_to_goal(), deadline, request.node_limit, {}, {}};
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
   search.best_path.reserve(search.path.capacity());
   // First incumbents: the warm start (e.g. the rest of the last plan) and a least-energy path,
   // so that a plan exists whatever the limits.
   search.offer(request.warm_start, request.source);
   search.offer(least_energy_path(dag, request.source), request.source);
+  critical_nodes_ = -1;
 
   search.recount(request.rewards);
   search.path.push_back(request.source);
@@ -476,7 +710,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   search.open_bound = search.stopped ? upper : kNegInf;
   // Most steps are proven by the search alone within a few thousand nodes. A step that is not
   // gets the Lagrangian bound (tighten: tens of DP solves) and a beam search for its incumbent,
-  // then the search again.
+  // then the search again, on every thread.
   const double edges_from_source =
       static_cast<double>(dag.edge_count()) * (dag.node_count() - request.source) / dag.node_count();
   search.node_limit = std::min(
@@ -496,7 +730,10 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.dive(request.source, kNoSlot, J0);
     search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
     if (search.stopped) search.open_bound = upper;
-    search.passes(request.source, J0, upper);
+    ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+    search.passes(upper, [&] { parallel.pass(); });
+    if (!search.stopped) search.pick(request.source, J0);
+    critical_nodes_ = search.nodes - parallel.parallel + parallel.longest;
   }
   search.undo(dag.cell(request.source));
 
@@ -504,6 +741,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   result.path = std::move(search.best_path);
   result.status = search.stopped ? search.status : PlanStatus::optimal;
   result.nodes_explored = search.nodes;
+  if (critical_nodes_ < 0) critical_nodes_ = search.nodes;
   result.bound =
       search.stopped ? std::min(upper, std::max({search.best, search.floor, search.open_bound})) : search.best;
   finish_result(request, tables_.coverage, result);

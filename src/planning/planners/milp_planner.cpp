@@ -70,9 +70,21 @@ struct Layout {
   std::vector<Assignment> o;  // o_{c,v}
 };
 
-void add_flow(const ProductDag& dag, Layout& lay, Formulation& f) {
+// True once `deadline` has passed, looked at every 1024 calls (model building watches the clock).
+struct Watch {
+  Clock::time_point deadline;
+  int calls = 0;
+  bool late = false;
+  bool operator()() {
+    if (!late && (++calls & 1023) == 0) late = Clock::now() > deadline;
+    return late;
+  }
+};
+
+void add_flow(const ProductDag& dag, Layout& lay, Formulation& f, Watch& late) {
   const int n = static_cast<int>(lay.nodes.size());
   for (int i = 0; i < n; ++i) {
+    if (late()) return;
     lay.first_edge.push_back(f.cols());
     for (std::size_t k = 0; k < dag.successors(lay.nodes[i]).size(); ++k) f.add_col(1, 0, true);
     lay.sink_col.push_back(dag.is_goal(lay.nodes[i]) ? f.add_col(1, 0, true) : -1);
@@ -82,6 +94,7 @@ void add_flow(const ProductDag& dag, Layout& lay, Formulation& f) {
   for (int i = 0; i < n; ++i) row[i] = f.add_row(i == 0 ? 1 : 0, i == 0 ? 1 : 0);
   const int sink_row = f.add_row(1, 1);
   for (int i = 0; i < n; ++i) {
+    if (late()) return;
     const auto succ = dag.successors(lay.nodes[i]);
     for (std::size_t k = 0; k < succ.size(); ++k) {
       f.set(row[i], lay.first_edge[i] + static_cast<int>(k), 1);
@@ -95,10 +108,11 @@ void add_flow(const ProductDag& dag, Layout& lay, Formulation& f) {
 }
 
 // y_x <= sum of the outflow z_u over the nodes u of cell x.
-void add_cells(const ProductDag& dag, int cells, Layout& lay, Formulation& f) {
+void add_cells(const ProductDag& dag, int cells, Layout& lay, Formulation& f, Watch& late) {
   lay.y_col.assign(cells, -1);
   std::vector<int> y_row(cells, -1);
   for (std::size_t i = 0; i < lay.nodes.size(); ++i) {
+    if (late()) return;
     const CellId x = dag.cell(lay.nodes[i]);
     if (lay.y_col[x] < 0) {
       lay.y_col[x] = f.add_col(1, 0, false);
@@ -112,10 +126,11 @@ void add_cells(const ProductDag& dag, int cells, Layout& lay, Formulation& f) {
 }
 
 // o_{c,v} <= y_v and sum_v o_{c,v} <= 1, paying w(c,v) = lambda^|c-v| R(c).
-void add_coverage(const Coverage& coverage, Layout& lay, Formulation& f) {
+void add_coverage(const Coverage& coverage, Layout& lay, Formulation& f, Watch& late) {
   std::vector<int> assign_row(coverage.cells(), -1);
   for (CellId v = 0; v < coverage.cells(); ++v) {
     if (lay.y_col[v] < 0) continue;
+    if (late()) return;
     for (const CoverageTerm& t : coverage.seen_from(v)) {
       const int col = f.add_col(1, -t.weight, false);
       lay.o.push_back({t.cell, v, col, t.weight});
@@ -128,15 +143,20 @@ void add_coverage(const Coverage& coverage, Layout& lay, Formulation& f) {
   }
 }
 
-Layout build_model(const PlanRequest& request, const Coverage& coverage, Formulation& f) {
+// The model, or none when `deadline` passed while it was being built.
+std::optional<Layout> build_model(const PlanRequest& request, const Coverage& coverage, Formulation& f,
+                                  Clock::time_point deadline) {
   const ProductDag& dag = *request.dag;
+  Watch late{deadline};
   Layout lay;
   lay.nodes = dag.reachable_from(request.source);
+  if (Clock::now() > deadline) return {};
   lay.local.assign(dag.node_count(), -1);
   for (std::size_t i = 0; i < lay.nodes.size(); ++i) lay.local[lay.nodes[i]] = static_cast<int>(i);
-  add_flow(dag, lay, f);
-  add_cells(dag, request.grid->size(), lay, f);
-  add_coverage(coverage, lay, f);
+  add_flow(dag, lay, f, late);
+  if (!late.late) add_cells(dag, request.grid->size(), lay, f, late);
+  if (!late.late) add_coverage(coverage, lay, f, late);
+  if (late.late || Clock::now() > deadline) return {};
   return lay;
 }
 
@@ -287,18 +307,25 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
     result.solve_ms = ms_since(start);
     return result;
   }
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   Formulation f;
-  const Layout lay = build_model(request, coverage, f);
+  const std::optional<Layout> lay = build_model(request, coverage, f, deadline);
   result.binaries = static_cast<int>(f.integer_cols.size());
   result.continuous = f.cols() - result.binaries;
   result.constraints = f.rows();
-
-  const auto deadline =
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
-  const CbcOutcome out = run_cbc(request, f, lay, deadline);
+  // Loading the model into CBC takes about as long as building it and does not watch the clock:
+  // it starts only if that much time is left.
+  const auto built = Clock::now();
+  const bool fits = lay && built + (built - start) < deadline;
+  const CbcOutcome out =
+      fits ? run_cbc(request, f, *lay, deadline) : CbcOutcome{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
   result.nodes_explored = out.nodes;
   result.bound = std::min(out.bound, coverage.trivial_bound());
-  if (out.path.empty()) {
+  if (out.path.empty() && valid_plan(*request.dag, request.source, request.warm_start)) {
+    result.path.assign(request.warm_start.begin(), request.warm_start.end());
+    result.status = PlanStatus::time_limit;
+  } else if (out.path.empty()) {
     result.path = least_energy_path(*request.dag, request.source);
     result.status = PlanStatus::fallback;
   } else {

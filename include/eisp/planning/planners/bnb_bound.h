@@ -23,12 +23,17 @@ inline int move_direction(CellId y, CellId z, int cols) {
   return dz == 1 ? 1 : 3;
 }
 
-// Fills every table of `t` but the search's own (count, nearest, current are reset), with the
-// Lagrange multipliers at their start (1 on the levels the root has reached, 0 elsewhere).
-void build(const PlanRequest& request, BnbPlanner::Tables& t);
+using Clock = std::chrono::steady_clock;
 
-// Rebuilds the tables that depend on the multipliers nu (after they changed).
-void rebuild(const PlanRequest& request, BnbPlanner::Tables& t);
+// Fills every table of `t` but the search's own (count, nearest, current are reset), with the
+// Lagrange multipliers at their start (1 on the levels the root has reached, 0 elsewhere). The
+// DP runs on t.threads threads when the DAG is large. Returns false, the tables unusable, when
+// `deadline` passed before they were done.
+bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
+
+// Rebuilds the tables that depend on the multipliers nu (after they changed); false (the DP's
+// table unusable) when `deadline` passed first.
+bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
 
 // The bound on what the DP's (ordinary) cells can add to the root's coverage:
 // the unreached levels' Lagrange shares + the DP's best sum of credits to a goal node.
@@ -36,7 +41,8 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t);
 
 // Lowers root_bound by subgradient steps on the multipliers, towards `target` (a value it cannot
 // go below: the best plan's gain over the root's coverage), at most `iterations` DP solves and
-// none started after `deadline`. Each solve's best plan (a valid plan of the DAG) goes to
+// none started unless it (and, at the end, restoring the best multipliers) is expected to end
+// before `deadline` (from the time the DP took so far). Each solve's best plan (a valid plan of the DAG) goes to
 // `on_plan`, which returns the target then known (e.g. raised by that plan). Leaves the tables
 // at the best multipliers found and returns their root_bound.
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,

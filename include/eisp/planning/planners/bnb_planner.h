@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "eisp/planning/coverage.h"
@@ -25,6 +26,12 @@ class BnbPlanner final : public Planner {
     int tighten_iterations = 100;  // DP solves of the subgradient descent, at most
     int beam_width = 64;           // partial plans kept per depth by the beam search
   };
+  // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
+  // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
+  // every node cost the same (a measure that does not depend on what else the machine runs).
+  std::int64_t critical_path_nodes() const { return critical_nodes_; }
+  // The threads a request asks for: request.threads, or every core when it is 0.
+  static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
   explicit BnbPlanner(Settings settings) : settings_(settings) {}
 
@@ -33,15 +40,26 @@ class BnbPlanner final : public Planner {
   // status. The warm start, when it is a valid plan, is the first incumbent.
   PlanResult solve(const PlanRequest& request) override;
 
+  // What one search thread changes as it moves: the exact coverage of its path and its table
+  // of finished states. Each thread has its own; the bound tables below are shared, read-only.
+  struct SearchState {
+    std::vector<std::int32_t> count;   // [c * (D + 1) + d] = path cells at distance d of c
+    std::vector<std::int8_t> nearest;  // per cell: least d with count > 0, D + 1 if none
+    std::vector<double> current;       // per cell: weight at distance nearest (0 if none)
+    // Finished search states (cell, set of plan cells) with their energy: a state reached again
+    // with no more energy cannot do better (its completions are the finished one's).
+    BnbSeenTable seen;
+    std::vector<std::uint64_t> path_set;  // bitset of the cells on the current path
+    std::vector<std::int32_t> visits;     // per cell: times on the current path
+  };
+
   // The tables below are kept between steps so that a mission's solves reuse their memory.
   struct Tables {
     int D = 0;
     int cols = 0;
-    Coverage coverage;                 // the terms seen from each cell (cell, distance, weight)
-    std::vector<double> weight;        // [c * (D + 1) + d] = lambda^d R(c)
-    std::vector<std::int32_t> count;   // [c * (D + 1) + d] = path cells at distance d of c
-    std::vector<std::int8_t> nearest;  // per cell: least d with count > 0, D + 1 if none
-    std::vector<double> current;       // per cell: weight at distance nearest (0 if none)
+    Coverage coverage;           // the terms seen from each cell (cell, distance, weight)
+    std::vector<double> weight;  // [c * (D + 1) + d] = lambda^d R(c)
+    SearchState state;           // the calling thread's search state (count etc. reset by build)
     // Lagrangian relaxation of "each level (c, d) adds to J once": nu(c, d) in [0, Delta(c, d)]
     // is paid up front for every level not yet reached and taken off each credit of it.
     std::vector<double> delta;               // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
@@ -50,7 +68,14 @@ class BnbPlanner final : public Planner {
     std::vector<double> nu;                  // [c * (D + 1) + d]
     std::vector<double> nu_prefix;           // [c * (D + 2) + k] = sum of nu(c, d) over d < k
     std::vector<double> move_gain;           // [z * 20 + m * 5 + s]: a move's credits less their nu
-    std::vector<double> to_go;               // [node * 5 + s]: DP bound on the gain still to come
+    // [node * 5 + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
+    // the first touch of its pages is part of the DP, which watches the clock)
+    std::unique_ptr<double[]> to_go;
+    std::size_t to_go_size = 0;
+    // The rewarding cells (R > 0) the credit lists were built for: kept while they stay the same.
+    std::vector<std::uint8_t> credits_for;
+    int credits_D = -1;
+    double dp_seconds = 0;  // how long the last DP over to_go took
     // The few high-reward cells: their Lagrange shares and capacity count only while they are
     // still within reach (the others' are kept as running sums by the search).
     std::vector<std::int32_t> high_index;  // per cell: index in high_cells, or -1 (DP cells)
@@ -58,17 +83,15 @@ class BnbPlanner final : public Planner {
     std::vector<std::int32_t> high_need;  // [(x * high_cells + h) * (D + 1) + d]: energy needed
                                           // from x to see high cell h within distance d
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
-    // Finished search states (cell, set of plan cells) with their energy: a state reached again
-    // with no more energy cannot do better (its completions are the finished one's).
-    BnbSeenTable seen;
-    std::vector<std::uint64_t> path_set;  // bitset of the cells on the current path
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
-    std::vector<std::int32_t> visits;     // per cell: times on the current path
+    int threads = 1;                      // threads of this step (the DP and the search)
   };
 
  private:
   Settings settings_;
   Tables tables_;
+  std::vector<SearchState> workers_;  // the other threads' states, kept between steps
+  std::int64_t critical_nodes_ = 0;
 };
 
 }  // namespace eisp
