@@ -144,7 +144,8 @@ TEST(Bnb, TinyTimeLimitOnALargeInstanceReturnsAValidPlan) {
   const PlanRequest req = step->request(1e-4);
   const PlanResult r = bnb.solve(req);
   test::expect_valid_plan(req, r);
-  EXPECT_EQ(r.status, PlanStatus::time_limit);
+  // Stopped in the search, or before its bound tables were done (a least-energy path).
+  EXPECT_TRUE(r.status == PlanStatus::time_limit || r.status == PlanStatus::fallback) << to_string(r.status);
   EXPECT_FALSE(r.proven_optimal());
   EXPECT_GE(r.bound, r.objective);
   EXPECT_GT(r.bound, r.objective);  // far from proven in 0.1 ms
@@ -350,6 +351,60 @@ TEST(Bnb, ProvesEveryStepOfALargeMissionWhereOnlyAFewCellsAreWorthAnything) {
   }
   EXPECT_EQ(EnergySplit::compute(scenario).E_kappa, 0);
   EXPECT_GT(steps, 60);
+}
+
+TEST(Bnb, ProvenPlansDoNotDependOnTheThreadCount) {
+  // Staged from the start (multipliers, beam, parallel passes): the optimum and the plan itself
+  // are the same for 1, 2 and 4 threads, on random instances and on a 10x10 first step with
+  // 20 spare moves.
+  std::mt19937 rng(41);
+  std::vector<std::pair<Built, ProductNode>> instances;
+  for (int i = 0; i < 30; ++i) {
+    Built b = build(rng, 5, 5, 8);
+    const ProductNode source = b.dag.source();
+    instances.emplace_back(std::move(b), source);
+  }
+  const auto step = first_step({10, 17 + 20});
+  std::vector<PlanRequest> requests;
+  for (const auto& [b, source] : instances) requests.push_back(b.request(source));
+  requests.push_back(step->request(120));
+  int parallel_nodes = 0;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    PlanResult first;
+    for (int threads : {1, 2, 4}) {
+      BnbPlanner bnb({.warmup_nodes = 0, .warmup_per_edge = 0});
+      PlanRequest req = requests[i];
+      req.threads = threads;
+      const PlanResult r = bnb.solve(req);
+      test::expect_valid_plan(req, r);
+      ASSERT_EQ(r.status, PlanStatus::optimal);
+      if (threads == 1) {
+        first = r;
+        continue;
+      }
+      EXPECT_EQ(r.path, first.path) << threads << " threads";
+      EXPECT_EQ(r.objective, first.objective);
+      if (bnb.critical_path_nodes() < r.nodes_explored) ++parallel_nodes;
+    }
+  }
+  EXPECT_GT(parallel_nodes, 0);  // the threads did share the work somewhere
+}
+
+TEST(Bnb, EqualsBruteForceWithEveryThreadCountInTheParallelPasses) {
+  BruteForcePlanner brute;
+  for (int threads : {2, 4}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    std::mt19937 rng(43);
+    BnbPlanner bnb({.warmup_nodes = 0, .warmup_per_edge = 0});
+    for (int i = 0; i < 60; ++i) {
+      SCOPED_TRACE("instance " + std::to_string(i));
+      Built b = build(rng, 4, 4 + i % 2, 8);
+      PlanRequest req = b.request(i % 3 == 2 ? some_source(b.dag, rng) : b.dag.source());
+      req.threads = threads;
+      test::expect_same_optimum(brute, bnb, req);
+    }
+  }
 }
 
 TEST(Bnb, IsTheDefaultBackend) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "eisp/evaluation/scenario_generator.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/planning/coverage.h"
 #include "eisp/planning/energy_split.h"
@@ -171,6 +172,53 @@ TEST_P(Safety, WholeMissionUnderANodeLimitOfOneReachesTheGoal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryBackend, Safety, testing::ValuesIn(cases()), case_name);
+
+// The time limit holds at any size (SPEC §6, time_limit_s): on a generated 100x100 world with
+// ~150 spare moves (whose bound tables alone take longer than the smallest limit), every
+// backend and thread count returns within 10% + 5 ms
+// of the limit by the step's own clock (a property of the step, not a speed: what a step builds
+// counts against its limit), and every move it makes keeps the goal reachable.
+struct LimitCase {
+  std::string backend;
+  int threads;
+};
+
+class TimeLimitHolds : public testing::TestWithParam<LimitCase> {};
+
+TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
+  const Scenario scenario = generate_scenario({100, 100, 350, 6}, 3);
+  auto planner = make_planner(GetParam().backend);
+  const auto to_goal = scenario.grid.least_energy_to(scenario.goal);
+  Mission mission(scenario);
+  int steps = 0;
+  for (double limit : {0.1, 0.05, 0.2, 0.05, 0.1, 0.05}) {
+    mission.arrive();
+    ASSERT_FALSE(mission.at_goal());
+    SCOPED_TRACE("step " + std::to_string(steps) + ", limit " + std::to_string(limit));
+    const auto rewards = mission.rewards();
+    PlanRequest request = mission.request(rewards);
+    request.time_limit_s = limit;
+    request.threads = GetParam().threads;
+    const PlanResult plan = planner->solve(request);
+    test::expect_valid_plan(request, plan);
+    EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5) << to_string(plan.status);
+    mission.advance(plan);
+    EXPECT_GE(mission.motion_energy_left(), to_goal[mission.cell()]);
+    ++steps;
+  }
+}
+
+std::vector<LimitCase> limit_cases() {
+  std::vector<LimitCase> out;
+  for (const auto& name : planner_names())
+    for (int threads : {1, 2}) out.push_back({name, threads});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryBackendAndThreadCount, TimeLimitHolds, testing::ValuesIn(limit_cases()),
+                         [](const testing::TestParamInfo<LimitCase>& info) {
+                           return info.param.backend + "_" + std::to_string(info.param.threads) + "_threads";
+                         });
 
 // Without any time to search, the brute-force backend falls back to a least-energy path.
 TEST(SafetyFallback, BruteWithNodeLimitOneFallsBackToALeastEnergyPath) {

@@ -7,8 +7,14 @@
 namespace eisp {
 
 Coverage::Coverage(const Grid& grid, std::span<const double> rewards, int D, double lambda) {
+  assign(grid, rewards, D, lambda);
+}
+
+void Coverage::assign(const Grid& grid, std::span<const double> rewards, int D, double lambda) {
   std::vector<double> discount(D + 1);
   for (int d = 0; d <= D; ++d) discount[d] = std::pow(lambda, d);
+  first_.assign(1, 0);
+  terms_.clear();
   first_.reserve(grid.size() + 1);
   for (CellId v = 0; v < grid.size(); ++v) {
     if (grid.free(v)) {

@@ -22,6 +22,8 @@ class Coverage {
   // Only cells with R(c) > 0 can add to J, so only they get terms.
   Coverage(const Grid& grid, std::span<const double> rewards, int D, double lambda);
   Coverage() = default;  // no cells
+  // The same as constructing anew, keeping the memory (a planner rebuilds it every step).
+  void assign(const Grid& grid, std::span<const double> rewards, int D, double lambda);
 
   // Terms of the free cells seen from v (v itself included), weight > 0.
   std::span<const CoverageTerm> seen_from(CellId v) const {

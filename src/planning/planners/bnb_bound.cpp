@@ -22,7 +22,7 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   const int D = request.D;
   t.D = D;
   t.cols = grid.cols();
-  t.coverage = Coverage(grid, request.rewards, D, request.lambda);
+  t.coverage.assign(grid, request.rewards, D, request.lambda);
   t.weight.assign(static_cast<std::size_t>(grid.size()) * (D + 1), 0.0);
   for (CellId c = 0; c < grid.size(); ++c) {
     const double R = request.rewards[c];
@@ -73,7 +73,7 @@ void high_need_of(const Grid& grid, const std::vector<int>& to_goal, std::size_t
 // the grid, e.g. when unobserved cells are worth 0): the DP could collect them again after every loop, so their
 // multipliers start at 1 (the bound then counts their capacity, not their credits), and the search counts their shares
 // only while a cell within D of them is still reachable with the energy left (high_need).
-void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
+bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   constexpr std::size_t kMaxHigh = 48;
   const Grid& grid = *request.grid;
   const ProductDag& dag = *request.dag;
@@ -108,7 +108,11 @@ void build_high(const PlanRequest& request, BnbPlanner::Tables& t) {
   // on the energy a plan from x needs to see c_h from distance d (moves cost >= 1).
   t.high_need.resize(t.high_cells.size() * static_cast<std::size_t>(cells) * (D + 1));
   std::vector<std::int32_t> field;
-  for (std::size_t h = 0; h < t.high_cells.size(); ++h) high_need_of(grid, dag.energy_to_goal(), h, t, field);
+  for (std::size_t h = 0; h < t.high_cells.size(); ++h) {
+    if (Clock::now() > deadline) return false;
+    high_need_of(grid, dag.energy_to_goal(), h, t, field);
+  }
+  return true;
 }
 
 // The cells a move credits. For a move into z in direction m from y, y entered in direction s
@@ -159,7 +163,7 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
 
 // The levels each move credits, as indices c * (D + 1) + d. They depend on the grid and D only,
 // so they are kept while those stay the same (between the steps of a mission).
-void build_credits(const PlanRequest& request, BnbPlanner::Tables& t) {
+bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   const Grid& grid = *request.grid;
   t.delta.resize(t.weight.size());
   for (CellId c = 0; c < grid.size(); ++c)
@@ -167,10 +171,12 @@ void build_credits(const PlanRequest& request, BnbPlanner::Tables& t) {
   std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
   for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
   for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
-  if (key == t.credits_for && t.credits_D == t.D) return;
+  if (key == t.credits_for && t.credits_D == t.D) return true;
+  t.credits_for.clear();  // the lists are incomplete until the end
   t.credit_first.assign(1, 0);
   t.credit_level.clear();
-  for (CellId z = 0; z < grid.size(); ++z)
+  for (CellId z = 0; z < grid.size(); ++z) {
+    if ((z & 1023) == 0 && Clock::now() > deadline) return false;
     for (int m = 0; m < 4; ++m)
       for (int s = 0; s < kSlots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
@@ -179,20 +185,24 @@ void build_credits(const PlanRequest& request, BnbPlanner::Tables& t) {
           });
         t.credit_first.push_back(static_cast<std::int32_t>(t.credit_level.size()));
       }
+  }
   t.credits_for = std::move(key);
   t.credits_D = t.D;
+  return true;
 }
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
-void build_move_gains(BnbPlanner::Tables& t) {
+bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
   const std::size_t moves = t.credit_first.size() - 1;
   t.move_gain.resize(moves);
   for (std::size_t i = 0; i < moves; ++i) {
+    if ((i & 16383) == 0 && Clock::now() > deadline) return false;
     double gain = 0;
     for (std::int32_t k = t.credit_first[i]; k < t.credit_first[i + 1]; ++k)
       gain += t.delta[t.credit_level[k]] - t.nu[t.credit_level[k]];
     t.move_gain[i] = gain;
   }
+  return true;
 }
 
 // One node of the backward DP over (node, direction into its cell): the best sum of move gains
@@ -331,7 +341,7 @@ bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_poin
 
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_terms(request, t);
-  build_high(request, t);
+  if (Clock::now() > deadline || !build_high(request, t, deadline)) return false;
   // Levels the root has already reached are never reached again: their credits are pure
   // overcount, so their multiplier is 1 (nu = Delta) from the start. So are the high cells'
   // (build_high); the others start at 0.
@@ -340,8 +350,7 @@ bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point 
   for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
     for (int l = t.high_index[c] >= 0 ? 0 : nearest[c]; l <= t.D; ++l)
       t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = level_delta(t, c, l);
-  build_credits(request, t);
-  build_move_gains(t);
+  if (!build_credits(request, t, deadline) || !build_move_gains(t, deadline)) return false;
   build_prefix(t);
   return Clock::now() <= deadline && build_to_go(request, t, deadline);
 }

@@ -261,7 +261,8 @@ struct Search {
       best_path.assign(path.begin(), path.end());
     if (stop_at_first) stop(PlanStatus::optimal);
   }
-  // Every 1024 nodes: the clock, and in a parallel pass the shared node count and stop.
+  // Every 64 nodes (a node on a large grid can take 20 us: its exact state key is a bitset of the
+  // grid): the clock, and in a parallel pass the shared node count and stop.
   void poll() {
     if (Clock::now() > deadline) return stop(PlanStatus::time_limit);
     if (!shared) return;
@@ -277,7 +278,7 @@ struct Search {
   bool count_node() {
     if (++nodes > node_limit && !shared)
       stop(PlanStatus::node_limit);
-    else if ((nodes & 1023) == 0)
+    else if ((nodes & 63) == 0)
       poll();
     return !stopped;
   }
@@ -302,7 +303,8 @@ struct Search {
     const CellId x = dag.cell(v);
     // States with little spare energy left have small subtrees: searching them again is cheaper
     // than a table look-up (a cache miss).
-    const bool use_seen = dag.energy(v) - to_goal[x] >= kSeenMinSpare && dag.energy(v) <= BnbSeenTable::kMaxEnergy;
+    const bool use_seen =
+        s.seen.enabled() && dag.energy(v) - to_goal[x] >= kSeenMinSpare && dag.energy(v) <= BnbSeenTable::kMaxEnergy;
     const std::uint64_t key = set_hash ^ t.cell_key[2 * static_cast<std::size_t>(x) + 1];
     if (use_seen && s.seen.finished(key, x, s.path_set.data(), dag.energy(v))) return;
     Child child[4];
@@ -352,7 +354,7 @@ struct Search {
         if (stopped) open_bound = std::max(open_bound, optimistic);
         continue;
       }
-      if (dag.energy(w) - to_goal[z] >= kSeenMinSpare && dag.energy(w) <= BnbSeenTable::kMaxEnergy)
+      if (s.seen.enabled() && dag.energy(w) - to_goal[z] >= kSeenMinSpare && dag.energy(w) <= BnbSeenTable::kMaxEnergy)
         s.seen.prefetch(set_hash ^ (s.visits[z] == 0 ? t.cell_key[2 * static_cast<std::size_t>(z)] : 0) ^
                         t.cell_key[2 * static_cast<std::size_t>(z) + 1]);
       double ordinary = 0, nu_taken = 0;

@@ -148,6 +148,22 @@ std::optional<Layout> build_model(const PlanRequest& request, const Coverage& co
                                   Clock::time_point deadline) {
   const ProductDag& dag = *request.dag;
   Watch late{deadline};
+  // A model far too large for the time left is not started (measured: building takes about
+  // 0.2 us per node of the sub-DAG on the 2-vCPU VM of docs/benchmarks.md).
+  constexpr double kSecondsPerNode = 0.2e-6;
+  const double nodes = dag.node_count() - request.source;
+  if (Clock::now() +
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(nodes * kSecondsPerNode)) >
+      deadline)
+    return {};
+  // Reserved up front (an upper bound), so that no vector's growth copies a large model at once.
+  const double edges = static_cast<double>(dag.edge_count()) * nodes / dag.node_count();
+  const auto cols = static_cast<std::size_t>(edges + nodes + request.grid->size() * 14.0);
+  f.col_lb.reserve(cols), f.col_ub.reserve(cols), f.cost.reserve(cols), f.integer_cols.reserve(cols);
+  const auto rows = static_cast<std::size_t>(nodes + 1 + request.grid->size() * 15.0);
+  f.row_lb.reserve(rows), f.row_ub.reserve(rows);
+  const auto trips = static_cast<std::size_t>(3 * edges + 2 * nodes + request.grid->size() * 40.0);
+  f.trip_row.reserve(trips), f.trip_col.reserve(trips), f.trip_val.reserve(trips);
   Layout lay;
   lay.nodes = dag.reachable_from(request.source);
   if (Clock::now() > deadline) return {};

@@ -33,6 +33,10 @@ class BnbSeenTable {
   // Energies the packed slot can hold.
   static constexpr std::int32_t kMaxEnergy = 0xfffe;
   std::size_t words() const { return words_; }
+  // Grids of more than 64 x 64 cells go without the table: a slot holds a bitset of the grid
+  // (1.2 kB at 100 x 100), so that a look-up costs more than it saves and the table's pages,
+  // faulted in as it grows, held searches past their time limit.
+  bool enabled() const { return words_ <= kMaxWords; }
 
   void prefetch(std::uint64_t key) const { __builtin_prefetch(&data_[(key & mask_) * stride_]); }
   // True if the state (cell, set), `key` its hash, was finished with at least `energy`.
@@ -59,6 +63,7 @@ class BnbSeenTable {
 
  private:
   static constexpr std::size_t kMaxBytes = std::size_t{16} << 20;
+  static constexpr std::size_t kMaxWords = 64;
   // A slot: key, (cell, generation, energy + 1), the set's words; a slot of another
   // generation is empty.
   std::uint64_t pack(std::int32_t cell, std::int32_t energy) const {
@@ -74,12 +79,15 @@ class BnbSeenTable {
     mask_ = slots - 1;
     used_ = 0;
   }
+  // The old table moves to spare_ and the new one takes spare_'s memory: both keep their memory
+  // between searches, so that growing does not fault in fresh pages every step (on a large grid a
+  // slot holds a bitset of the grid, and the table reaches megabytes within a few thousand nodes).
   void grow() {
-    std::vector<std::uint64_t> old(std::move(data_));
+    spare_.swap(data_);
     const std::size_t old_slots = slots();
     resize(2 * old_slots);
     for (std::size_t i = 0; i < old_slots; ++i) {
-      const std::uint64_t* from = &old[i * stride_];
+      const std::uint64_t* from = &spare_[i * stride_];
       if (!live(from[1])) continue;
       std::uint64_t* to = &data_[(from[0] & mask_) * stride_];
       if (!live(to[1])) ++used_;
@@ -94,6 +102,7 @@ class BnbSeenTable {
   std::size_t used_ = 0;
   std::uint64_t generation_ = 1;
   std::vector<std::uint64_t> data_;
+  std::vector<std::uint64_t> spare_;
 };
 
 }  // namespace eisp
