@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands/commands.h"
@@ -16,6 +17,7 @@
 #include "eisp/evaluation/scenario_generator.h"
 #include "eisp/input_error.h"
 #include "eisp/io/atomic_file.h"
+#include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/planning/planners/bnb_runtime_instances.h"
 #include "eisp/render/plots.h"
 
@@ -29,6 +31,8 @@ struct BenchArgs {
   double bnb_time_limit = 60;
   bool quick = false;
   bool sweep_cbc = false;
+  bool large = false;
+  int large_steps = 50;
   std::string json_path;
   std::string csv_path;
   std::string plot_path;
@@ -243,7 +247,112 @@ void write_plot(const std::vector<Row>& rows, const BenchArgs& args) {
   std::printf("Plot written to %s\n", args.plot_path.c_str());
 }
 
+// --large: the targets of large worlds (docs/benchmarks.md, "Large worlds").
+struct StepStats {
+  int steps = 0, proven = 0, within = 0;  // within: proven or within 0.1% of the bound
+  double total_ms = 0, max_ms = 0;
+  std::vector<double> gaps;  // (bound - J) / bound per step
+};
+
+// The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `backend`.
+StepStats mission_steps(const Scenario& scenario, const std::string& backend, double limit, int threads,
+                        int max_steps) {
+  auto planner = make_planner(backend);
+  Mission mission(scenario);
+  StepStats st;
+  for (; max_steps == 0 || st.steps < max_steps; ++st.steps) {
+    mission.arrive();
+    if (mission.at_goal()) break;
+    const auto rewards = mission.rewards();
+    PlanRequest request = mission.request(rewards);
+    request.time_limit_s = limit;
+    request.threads = threads;
+    const PlanResult r = planner->solve(request);
+    st.total_ms += r.solve_ms;
+    st.max_ms = std::max(st.max_ms, r.solve_ms);
+    const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
+    st.gaps.push_back(gap);
+    st.proven += r.proven_optimal();
+    st.within += r.proven_optimal() || gap <= 1e-3;
+    mission.advance(r);
+  }
+  return st;
+}
+
+void print_mission(const char* world, const std::string& backend, double limit, const StepStats& st) {
+  std::printf("| %s | %s | %g | %d | %d | %d | %.0f | %.1f | %.4f%% |\n", world, backend.c_str(), limit, st.steps,
+              st.proven, st.within, st.total_ms, st.max_ms, st.gaps.empty() ? 0.0 : 100 * median(st.gaps));
+  std::fflush(stdout);
+}
+
+// One first step with 1 and 2 threads in the same run (and CBC on it, capped).
+void threads_row(const RuntimeCase& c, const BenchArgs& args) {
+  const auto step = first_step(c);
+  PlanResult r[2];
+  double cpu[2];
+  std::int64_t longest[2];
+  for (int k = 0; k < 2; ++k) {
+    BnbPlanner bnb;
+    PlanRequest request = step->request(args.bnb_time_limit);
+    request.threads = k + 1;
+    const double cpu0 = cpu_seconds();
+    r[k] = bnb.solve(request);
+    cpu[k] = 1000 * (cpu_seconds() - cpu0);
+    longest[k] = bnb.critical_path_nodes();
+  }
+  const bool same = r[0].proven_optimal() && r[1].proven_optimal() && r[0].path == r[1].path;
+  std::printf("| %s | %d | %.1f | %.1f | %.1f | %lld | %lld | %lld | %.2f | %.2f | %s / %s | %.6f | %.6f | %s |\n",
+              c.label().c_str(), c.spare(), r[0].solve_ms, r[1].solve_ms, cpu[1],
+              static_cast<long long>(r[0].nodes_explored), static_cast<long long>(r[1].nodes_explored),
+              static_cast<long long>(longest[1]), r[0].solve_ms / std::max(r[1].solve_ms, 1e-3),
+              static_cast<double>(r[0].nodes_explored) / static_cast<double>(std::max<std::int64_t>(longest[1], 1)),
+              std::string(to_string(r[0].status)).c_str(), std::string(to_string(r[1].status)).c_str(), r[0].objective,
+              r[1].objective, same ? "yes" : "no");
+  std::fflush(stdout);
+}
+
+void bench_large(const BenchArgs& args) {
+  std::printf("# eisp bench --large\n\nCPU: %s, %u hardware threads.\n\n", cpu_name().c_str(),
+              std::thread::hardware_concurrency());
+  std::printf(
+      "## Threads: hard first steps, bnb with 1 and 2 threads in the same run (limit %g s)\n\n"
+      "speed-up = wall(1) / wall(2); balance = nodes(1) / nodes on the busiest thread of the 2-thread run (the "
+      "speed-up if every node cost the same, whatever else the machine runs)\n\n"
+      "| grid | spare | wall ms 1 thread | wall ms 2 threads | CPU ms 2 threads | nodes 1 | nodes 2 | busiest thread "
+      "| speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      args.bnb_time_limit);
+  const std::vector<RuntimeCase> hard =
+      args.quick ? std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 20)}
+                 : std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 26), RuntimeCase::with_spare(10, 30),
+                                            RuntimeCase::with_spare(20, 40), RuntimeCase::with_spare(20, 50)};
+  for (const auto& c : hard) threads_row(c, args);
+  std::printf("\n");
+
+  std::printf(
+      "## Whole generated missions (`eisp generate ... --seed 1`), every core\n\n"
+      "| world | backend | s per step | steps | proven | proven or within 0.1%% | total ms | slowest step ms | "
+      "median gap |\n|---|---|---|---|---|---|---|---|---|\n");
+  const int steps = args.quick ? 5 : args.large_steps;
+  // The time-limit check: every step's solve_ms <= 1.1 x limit + 5 ms (SPEC §6, time_limit_s).
+  const Scenario huge = generate_scenario({200, 200, 800, 6}, 1);
+  const StepStats h = mission_steps(huge, "bnb", 0.5, 0, steps);
+  print_mission("200x200 E=800 6 targets (first steps)", "bnb", 0.5, h);
+  const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
+  print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
+  if (!args.quick) {
+    print_mission("24x24 E=96 6 targets", "bnb", 10,
+                  mission_steps(generate_scenario({24, 24, 96, 6}, 1), "bnb", 10, 0, 0));
+    print_mission("32x32 E=128 8 targets", "bnb", 1,
+                  mission_steps(generate_scenario({32, 32, 128, 8}, 1), "bnb", 1, 0, 0));
+  }
+  const double worst = std::max(h.max_ms, hm.max_ms);
+  std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
+              worst <= 555 ? "holds" : "EXCEEDED");
+}
+
 void bench(const BenchArgs& args) {
+  if (args.large) return bench_large(args);
   if (!args.json_path.empty()) check_output_file(args.json_path, "--json");
   if (!args.csv_path.empty()) check_output_file(args.csv_path, "--csv");
   if (!args.plot_path.empty()) check_picture_path(args.plot_path, "--plot");
@@ -312,6 +421,11 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--bnb-time-limit", args->bnb_time_limit, "seconds per bnb solve")->check(CLI::PositiveNumber);
   cmd->add_flag("--quick", args->quick, "a small subset (smoke test)");
+  cmd->add_flag("--large", args->large,
+                "large worlds instead: 1 vs 2 threads on hard first steps, generated missions up to 200x200 and "
+                "the time-limit check (--bnb-time-limit per first step; a few minutes)");
+  cmd->add_option("--large-steps", args->large_steps, "with --large: planning steps of the 200x200 mission")
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("--sweep-cbc", args->sweep_cbc,
                 "also run CBC in the spare-energy sweep (slow: most solves hit the cap)");
   cmd->add_option("--json", args->json_path, "also write the rows as JSON to FILE");

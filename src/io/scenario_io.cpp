@@ -269,8 +269,7 @@ void read_environment(const json& j, Scenario& s) {
 
 void read_planner(const json& j, PlannerOptions& o) {
   object(j, "planner",
-         {"lambda", "exploration_reward", "seed", "energy_split", "time_limit_s", "node_limit", "backend", "threads",
-          "horizon"});
+         {"lambda", "exploration_reward", "seed", "energy_split", "time_limit_s", "node_limit", "backend", "threads"});
   for (const auto& option : numeric_options()) {
     if (std::string(option.key) == "geometric_p" || !j.contains(option.key)) continue;
     const std::string path = join("planner", option.key);
@@ -535,7 +534,6 @@ json scenario_to_json(const Scenario& s) {
                   {"backend", o.backend}};
   if (o.node_limit != PlannerOptions{}.node_limit) planner["node_limit"] = o.node_limit;
   if (o.threads != PlannerOptions{}.threads) planner["threads"] = o.threads;
-  if (o.horizon != PlannerOptions{}.horizon) planner["horizon"] = o.horizon;
   return {{"grid", grid},
           {"start", pair(s.start)},
           {"goal", pair(s.goal)},

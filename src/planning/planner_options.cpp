@@ -10,7 +10,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 8> kOptions = {{
+const std::array<NumericOption, 7> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -26,8 +26,6 @@ const std::array<NumericOption, 8> kOptions = {{
      true},
     {"threads", "search threads of one planning step (bnb), 0 = every core", &PlannerOptions::threads, 0.0, true,
      1024.0, true, true},
-    {"horizon", "receding horizon: moves planned exactly per step (bnb), 0 = the whole plan", &PlannerOptions::horizon,
-     0.0, true, 1e6, true, true},
 }};
 
 std::string number(double v) {

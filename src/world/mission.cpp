@@ -49,7 +49,6 @@ PlanRequest Mission::request(const std::vector<double>& rewards) const {
   r.time_limit_s = scenario_->planner.time_limit_s;
   r.node_limit = static_cast<std::int64_t>(scenario_->planner.node_limit);
   r.threads = static_cast<int>(scenario_->planner.threads);
-  r.horizon = static_cast<int>(scenario_->planner.horizon);
   if (!rest_of_plan_.empty() && rest_of_plan_.front() == node_) r.warm_start = rest_of_plan_;
   return r;
 }

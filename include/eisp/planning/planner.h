@@ -40,9 +40,6 @@ struct PlanRequest {
   // Search threads (bnb); 0 = every core (std::thread::hardware_concurrency). The optimum and
   // the plan of a proven step do not depend on it.
   int threads = 0;
-  // Receding horizon (bnb): plan the next `horizon` moves exactly, then a least-energy path to
-  // the goal (a terminal value that keeps the goal reachable); 0 = the whole plan.
-  int horizon = 0;
 };
 
 struct PlanResult {

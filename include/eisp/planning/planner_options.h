@@ -19,7 +19,6 @@ struct PlannerOptions {
   double node_limit = 1e12;           // search nodes per planning step (bnb)
   std::string backend = "bnb";        // planner backend name
   double threads = 0;                 // search threads (bnb), 0 = every core
-  double horizon = 0;                 // receding-horizon moves (bnb), 0 = the whole plan
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }
 };
