@@ -53,11 +53,17 @@ INSTANTIATE_TEST_SUITE_P(Policies, EveryPolicy, ::testing::ValuesIn(policy_names
 });
 
 // The cells, services and objectives of eisp missions recorded before the world and the policy
-// were split (tests/data/pinned: Mars and generated scenarios of several sizes).
+// were split (tests/data/pinned: Mars and generated scenarios of several sizes). They were equal
+// step for step when the split was made; since then bnb breaks ties between equally good plans
+// in a fixed order (so that a proven step's plan does not depend on its thread count), and where
+// the recorded plan was one of several optima the mission may take another. So: every step
+// equal up to the first step whose move differs, and there the objective equal (a tie); 15 of
+// the 17 missions are equal to the end.
 TEST(EispPolicy, MissionsAreThoseOfThePreviousImplementation) {
   std::ifstream in(std::string(EISP_TEST_DATA) + "/pinned/eisp_missions.json");
   const json pinned = json::parse(in);
-  ASSERT_GE(pinned["missions"].size(), 10u);
+  ASSERT_GE(pinned["missions"].size(), 17u);
+  int whole = 0;
   for (const auto& m : pinned["missions"]) {
     const std::string file = m["scenario"];
     SCOPED_TRACE(file);
@@ -66,21 +72,30 @@ TEST(EispPolicy, MissionsAreThoseOfThePreviousImplementation) {
     MissionOptions options;
     options.keep_maps = false;
     const MissionTrace trace = run_mission(s, options);
-    ASSERT_EQ(trace.steps.size(), m["cells"].size());
     std::vector<int> serviced;
     std::size_t k = 0;
+    bool diverged = false;
     for (const auto& st : trace.steps) {
       const Cell c = s.grid.cell(st.cell);
-      EXPECT_EQ(json::array({c.row, c.col}), m["cells"][static_cast<std::size_t>(st.t)]) << "t = " << st.t;
+      ASSERT_LT(static_cast<std::size_t>(st.t), m["cells"].size());
+      ASSERT_EQ(json::array({c.row, c.col}), m["cells"][static_cast<std::size_t>(st.t)]) << "t = " << st.t;
       if (st.serviced) serviced.push_back(st.t);
-      if (st.plan) {
-        EXPECT_NEAR(st.plan->objective, m["objectives"][k++].get<double>(), 1e-9) << "t = " << st.t;
+      if (!st.plan) continue;
+      EXPECT_NEAR(st.plan->objective, m["objectives"][k++].get<double>(), 1e-9) << "t = " << st.t;
+      const Cell next = s.grid.cell(st.plan->cells[1]);
+      if (json::array({next.row, next.col}) != m["cells"][static_cast<std::size_t>(st.t) + 1]) {
+        diverged = true;  // another optimal plan of the same J: the rest may differ
+        break;
       }
     }
+    if (diverged) continue;
+    ++whole;
+    EXPECT_EQ(trace.steps.size(), m["cells"].size());
     EXPECT_EQ(k, m["objectives"].size());
     EXPECT_EQ(json(serviced), m["serviced"]);
     EXPECT_DOUBLE_EQ(trace.result.service_reward, m["service_reward"].get<double>());
   }
+  EXPECT_GE(whole, 15);
 }
 
 // A policy that asks for what the rules forbid: the world throws, it does not correct.

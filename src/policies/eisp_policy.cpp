@@ -16,6 +16,7 @@ PlanRequest planning_request(const Scenario& scenario, const ProductDag& dag, Pr
   r.lambda = scenario.planner.lambda;
   r.time_limit_s = scenario.planner.time_limit_s;
   r.node_limit = static_cast<std::int64_t>(scenario.planner.node_limit);
+  r.threads = static_cast<int>(scenario.planner.threads);
   // The rest of the previous step's plan is still a valid plan from here.
   if (!rest_of_plan.empty() && rest_of_plan.front() == source) r.warm_start = rest_of_plan;
   return r;
