@@ -2,15 +2,12 @@
 
 #include <algorithm>
 
-#include "eisp/policies/eisp_policy.h"
-
 namespace eisp {
 
 EispAdaptivePolicy::EispAdaptivePolicy(const Scenario& scenario)
-    : scenario_(&scenario),
-      dag_(ProductDag::build_all(scenario.grid, scenario.start, scenario.goal, scenario.energy)),
+    : PlanningPolicy(scenario, ProductDag::build_all(scenario.grid, scenario.start, scenario.goal, scenario.energy),
+                     nullptr),
       reward_model_(scenario, 0.0),
-      planner_(make_planner(scenario.planner.backend)),
       value_rule_(scenario.planner.service_rule == "value"),
       reserve_(static_cast<int>(scenario.planner.reserve_services * scenario.min_service_energy())) {}
 
@@ -37,12 +34,7 @@ std::vector<double> EispAdaptivePolicy::rewards(const World& world) const {
 }
 
 PlanRequest EispAdaptivePolicy::request(const World& world, const std::vector<double>& rewards) const {
-  return planning_request(*scenario_, dag_, dag_.find(world.cell(), planning_energy(world, world.energy_left())),
-                          rewards, rest_of_plan_);
-}
-
-void EispAdaptivePolicy::committed(const PlanResult& plan) {
-  rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end());
+  return request_from(dag_.find(world.cell(), planning_energy(world, world.energy_left())), rewards);
 }
 
 EispAdaptivePolicy::Solved EispAdaptivePolicy::solve_at(const World& world, int energy) {
@@ -52,8 +44,7 @@ EispAdaptivePolicy::Solved EispAdaptivePolicy::solve_at(const World& world, int 
   s.t = world.t();
   s.energy = energy;
   s.rewards = reward_model_.compute(world.knowledge(), world.visited(), spare_targets(*scenario_, world, energy));
-  s.plan = solve(planning_request(*scenario_, dag_, dag_.find(world.cell(), planning_energy(world, energy)), s.rewards,
-                                  rest_of_plan_));
+  s.plan = solve(request_from(dag_.find(world.cell(), planning_energy(world, energy)), s.rewards));
   solved_.push_back(s);
   return s;
 }
@@ -70,8 +61,7 @@ bool EispAdaptivePolicy::service(const World& world) {
 Decision EispAdaptivePolicy::decide(const World& world) {
   Solved s = solve_at(world, world.energy_left());
   solved_.clear();
-  committed(s.plan);
-  return plan_decision(std::move(s.rewards), std::move(s.plan));
+  return decide_by(std::move(s.rewards), std::move(s.plan));
 }
 
 }  // namespace eisp

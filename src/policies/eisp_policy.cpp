@@ -4,12 +4,18 @@
 
 namespace eisp {
 
-PlanRequest planning_request(const Scenario& scenario, const ProductDag& dag, ProductNode source,
-                             const std::vector<double>& rewards, const std::vector<ProductNode>& rest_of_plan) {
-  if (source == kNoNode) throw std::logic_error("planning_request: the robot's state is not a node of the product DAG");
+PlanningPolicy::PlanningPolicy(const Scenario& scenario, ProductDag dag, Planner* planner)
+    : scenario_(&scenario),
+      dag_(std::move(dag)),
+      owned_planner_(planner ? nullptr : make_planner(scenario.planner.backend)),
+      planner_(planner ? planner : owned_planner_.get()) {}
+
+PlanRequest PlanningPolicy::request_from(ProductNode source, const std::vector<double>& rewards) const {
+  if (source == kNoNode) throw std::logic_error("PlanningPolicy: the robot's state is not a node of the product DAG");
+  const Scenario& scenario = *scenario_;
   PlanRequest r;
   r.grid = &scenario.grid;
-  r.dag = &dag;
+  r.dag = &dag_;
   r.source = source;
   r.rewards = rewards;
   r.D = scenario.refinement.depth();
@@ -18,12 +24,13 @@ PlanRequest planning_request(const Scenario& scenario, const ProductDag& dag, Pr
   r.node_limit = static_cast<std::int64_t>(scenario.planner.node_limit);
   r.threads = static_cast<int>(scenario.planner.threads);
   // The rest of the previous step's plan is still a valid plan from here.
-  if (!rest_of_plan.empty() && rest_of_plan.front() == source) r.warm_start = rest_of_plan;
+  if (!rest_of_plan_.empty() && rest_of_plan_.front() == source) r.warm_start = rest_of_plan_;
   return r;
 }
 
-Decision plan_decision(std::vector<double> rewards, PlanResult plan) {
-  if (plan.cells.size() < 2) throw std::logic_error("plan_decision: the plan has no move");
+Decision PlanningPolicy::decide_by(std::vector<double> rewards, PlanResult plan) {
+  if (plan.cells.size() < 2) throw std::logic_error("PlanningPolicy: the plan has no move");
+  committed(plan);
   Decision d;
   d.next = plan.cells[1];
   d.intended = plan.cells;
@@ -33,16 +40,17 @@ Decision plan_decision(std::vector<double> rewards, PlanResult plan) {
 }
 
 EispPolicy::EispPolicy(const Scenario& scenario, Planner* planner)
-    : scenario_(&scenario),
-      split_(EnergySplit::compute(scenario)),
-      dag_(ProductDag::build(scenario.grid, scenario.start, scenario.goal, split_.E_eps)),
-      reward_model_(scenario, split_.N),
-      owned_planner_(planner ? nullptr : make_planner(scenario.planner.backend)),
-      planner_(planner ? planner : owned_planner_.get()) {}
+    : EispPolicy(scenario, EnergySplit::compute(scenario), planner) {}
+
+EispPolicy::EispPolicy(const Scenario& scenario, const EnergySplit& split, Planner* planner)
+    : PlanningPolicy(scenario, ProductDag::build(scenario.grid, scenario.start, scenario.goal, split.E_eps), planner),
+      split_(split),
+      reward_model_(scenario, split.N),
+      planner_name_(planner ? std::string(planner->name()) : scenario.planner.backend) {}
 
 nlohmann::json EispPolicy::options() const {
   const PlannerOptions& o = scenario_->planner;
-  nlohmann::json j = {{"planner", std::string(planner_->name())},
+  nlohmann::json j = {{"planner", planner_name_},
                       {"lambda", o.lambda},
                       {"exploration_reward", o.exploration_reward},
                       {"seed", o.seed_value()},
@@ -65,19 +73,13 @@ std::vector<double> EispPolicy::rewards(const World& world) const {
 }
 
 PlanRequest EispPolicy::request(const World& world, const std::vector<double>& rewards) const {
-  return planning_request(*scenario_, dag_, dag_.find(world.cell(), *world.motion_energy_left()), rewards,
-                          rest_of_plan_);
-}
-
-void EispPolicy::committed(const PlanResult& plan) {
-  rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end());
+  return request_from(dag_.find(world.cell(), *world.motion_energy_left()), rewards);
 }
 
 Decision EispPolicy::decide(const World& world) {
   std::vector<double> R = rewards(world);
   PlanResult plan = solve(request(world, R));
-  committed(plan);
-  return plan_decision(std::move(R), std::move(plan));
+  return decide_by(std::move(R), std::move(plan));
 }
 
 }  // namespace eisp

@@ -21,17 +21,11 @@ class EispAdaptivePolicy final : public PlanningPolicy {
 
   std::string_view name() const override { return "eisp-adaptive"; }
   nlohmann::json options() const override;
-  std::optional<std::pair<int, int>> product_size() const override {
-    return std::pair{dag_.node_count(), dag_.edge_count()};
-  }
   bool service(const World& world) override;
   Decision decide(const World& world) override;
 
   std::vector<double> rewards(const World& world) const override;
   PlanRequest request(const World& world, const std::vector<double>& rewards) const override;
-  const ProductDag& dag() const override { return dag_; }
-  PlanResult solve(const PlanRequest& request) override { return planner_->solve(request); }
-  void committed(const PlanResult& plan) override;
 
  private:
   // R(x) and the optimum from the robot's cell with `energy` left.
@@ -45,13 +39,9 @@ class EispAdaptivePolicy final : public PlanningPolicy {
   // The energy the plan's moves may use: all that is left but the reserve for services.
   int planning_energy(const World& world, int energy) const;
 
-  const Scenario* scenario_;
-  ProductDag dag_;
   RewardModel reward_model_;
-  std::unique_ptr<Planner> planner_;
   bool value_rule_;
   int reserve_;
-  std::vector<ProductNode> rest_of_plan_;
   std::vector<Solved> solved_;  // this step's optima, reused by decide()
 };
 

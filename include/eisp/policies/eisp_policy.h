@@ -20,33 +20,18 @@ class EispPolicy final : public PlanningPolicy {
   std::string_view name() const override { return "eisp"; }
   nlohmann::json options() const override;
   std::optional<EnergySplit> split() const override { return split_; }
-  std::optional<std::pair<int, int>> product_size() const override {
-    return std::pair{dag_.node_count(), dag_.edge_count()};
-  }
   bool service(const World& world) override;
   Decision decide(const World& world) override;
 
   std::vector<double> rewards(const World& world) const override;
   PlanRequest request(const World& world, const std::vector<double>& rewards) const override;
-  const ProductDag& dag() const override { return dag_; }
-  PlanResult solve(const PlanRequest& request) override { return planner_->solve(request); }
-  void committed(const PlanResult& plan) override;
 
  private:
-  const Scenario* scenario_;
-  EnergySplit split_;
-  ProductDag dag_;
-  RewardModel reward_model_;
-  std::unique_ptr<Planner> owned_planner_;
-  Planner* planner_;
-  std::vector<ProductNode> rest_of_plan_;  // the previous plan from its second node on
-};
+  EispPolicy(const Scenario& scenario, const EnergySplit& split, Planner* planner);
 
-// The request fields every planning policy fills the same way: grid, rewards, D, lambda, limits,
-// and the warm start when the rest of the previous plan starts at `source`.
-PlanRequest planning_request(const Scenario& scenario, const ProductDag& dag, ProductNode source,
-                             const std::vector<double>& rewards, const std::vector<ProductNode>& rest_of_plan);
-// The policy's decision from a solved plan: its first move, the rewards and the plan.
-Decision plan_decision(std::vector<double> rewards, PlanResult plan);
+  EnergySplit split_;
+  RewardModel reward_model_;
+  std::string planner_name_;
+};
 
 }  // namespace eisp

@@ -12,6 +12,7 @@
 
 #include "eisp/planning/energy_split.h"
 #include "eisp/planning/planner.h"
+#include "eisp/planning/product_dag.h"
 #include "eisp/world/world.h"
 
 namespace eisp {
@@ -41,17 +42,37 @@ class Policy {
 };
 
 // A policy that plans on a product DAG with the EISP rewards (eisp, eisp-adaptive): the pieces of
-// its step, for `eisp plan`, benchmarks and embedding.
+// its step, for `eisp plan`, benchmarks and embedding. It owns the DAG, the planner backend and
+// the rest of its last plan (the next step's warm start).
 class PlanningPolicy : public Policy {
  public:
   virtual std::vector<double> rewards(const World& world) const = 0;
   // The planning request from the robot's current state with `rewards` (which must outlive it).
   virtual PlanRequest request(const World& world, const std::vector<double>& rewards) const = 0;
-  virtual const ProductDag& dag() const = 0;
+  const ProductDag& dag() const { return dag_; }
+  std::optional<std::pair<int, int>> product_size() const override {
+    return std::pair{dag_.node_count(), dag_.edge_count()};
+  }
   // Solves `request` with the policy's planner backend.
-  virtual PlanResult solve(const PlanRequest& request) = 0;
+  PlanResult solve(const PlanRequest& request) { return planner_->solve(request); }
   // Takes note of the plan whose first move the mission takes (its rest warm-starts the next step).
-  virtual void committed(const PlanResult& plan) = 0;
+  void committed(const PlanResult& plan) { rest_of_plan_.assign(plan.path.begin() + 1, plan.path.end()); }
+
+ protected:
+  // Plans with `planner` when given (it must outlive the policy), else with the scenario's backend.
+  PlanningPolicy(const Scenario& scenario, ProductDag dag, Planner* planner);
+  // The request from `source` with the scenario's options and the warm start when it applies.
+  PlanRequest request_from(ProductNode source, const std::vector<double>& rewards) const;
+  // The decision of a solved plan (its first move), after committing to it.
+  Decision decide_by(std::vector<double> rewards, PlanResult plan);
+
+  const Scenario* scenario_;
+  ProductDag dag_;
+
+ private:
+  std::unique_ptr<Planner> owned_planner_;
+  Planner* planner_;
+  std::vector<ProductNode> rest_of_plan_;  // the previous plan from its second node on
 };
 
 // Policies by name (SPEC §7): "eisp" (default), "eisp-adaptive", "greedy", ...
