@@ -10,6 +10,7 @@ add_library(eisp
   model/tracking_model.cpp
   model/observation.cpp
   planning/planner_options.cpp
+  planning/option_overrides.cpp
   planning/energy_split.cpp
   planning/product_dag.cpp
   planning/rewards.cpp
@@ -32,15 +33,21 @@ add_library(eisp
   io/atomic_file.cpp
   evaluation/oracle.cpp
   evaluation/oracle_milp.cpp
+  evaluation/oracle_io.cpp
   evaluation/scenario_generator.cpp
   evaluation/evaluation.cpp
   evaluation/evaluation_cases.cpp
   evaluation/evaluation_report.cpp
   evaluation/evaluation_io.cpp
 )
-target_include_directories(eisp PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(eisp PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(eisp PRIVATE ${EISP_WARNINGS})
+# Position-independent, so that the Python module (a shared object) can link the static library.
+set_target_properties(eisp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # CBC's headers are third-party: include them as system headers so our -Werror does not apply.
 target_include_directories(eisp SYSTEM PRIVATE ${CBC_INCLUDE_DIRS})
-target_link_libraries(eisp PRIVATE PkgConfig::CBC PUBLIC nlohmann_json::nlohmann_json)
+# CBC is private (no public header includes it). Installed, eispConfig.cmake finds it again with
+# pkg-config, because users of the static library link it (cmake/eispConfig.cmake.in).
+target_link_libraries(eisp PRIVATE $<BUILD_INTERFACE:PkgConfig::CBC> PUBLIC nlohmann_json::nlohmann_json)
 add_subdirectory(render)

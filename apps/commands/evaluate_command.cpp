@@ -76,17 +76,7 @@ void run(const EvaluateArgs& args) {
   config.adjust = [&args](Scenario& s) { args.flags.apply(s); };
   config.progress = progress_bar();
   config.simulate_all = args.simulate_all;
-  const auto names = policy_names();
-  for (const auto& p : args.policies)
-    if (std::find(names.begin(), names.end(), p) == names.end()) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--policies", "unknown policy \"" + p + "\" (" + list + ")");
-    }
-  for (std::size_t i = 0; i < args.policies.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (args.policies[i] == args.policies[j])
-        throw InputError("--policies", "\"" + args.policies[i] + "\" is given twice");
+  check_policy_list(args.policies, "--policies");
   config.policies = args.policies;
 
   // The options every scenario runs with (the planner seed aside), checked before the long run.

@@ -19,34 +19,6 @@ struct OracleArgs {
   bool json = false;
 };
 
-nlohmann::json cell_json(const Grid& g, CellId x) {
-  return nlohmann::json::array({x / g.cols(), x % g.cols()});
-}
-
-nlohmann::json oracle_json(const Scenario& s, const OracleResult& r) {
-  nlohmann::json path = nlohmann::json::array();
-  for (const CellId x : r.path) path.push_back(cell_json(s.grid, x));
-  nlohmann::json serviced = nlohmann::json::array();
-  for (const auto& sv : r.serviced) {
-    const Target& t = s.targets[static_cast<std::size_t>(sv.target)];
-    serviced.push_back({{"cell", cell_json(s.grid, sv.cell)},
-                        {"symbol", t.symbol},
-                        {"reward", t.reward},
-                        {"service_energy", t.service_energy},
-                        {"step", sv.step}});
-  }
-  return {{"path", path},
-          {"serviced", serviced},
-          {"service_reward", r.reward},
-          {"targets_serviced", r.serviced.size()},
-          {"targets_present", r.targets_present},
-          {"energy", s.energy},
-          {"motion_energy_used", r.motion_energy},
-          {"service_energy_used", r.service_energy},
-          {"energy_used", r.energy_used()},
-          {"proven_optimal", r.proven_optimal}};
-}
-
 void print_text(const Scenario& s, const OracleResult& r) {
   auto text = [&](CellId x) {
     return "[" + std::to_string(x / s.grid.cols()) + "," + std::to_string(x % s.grid.cols()) + "]";
@@ -77,7 +49,7 @@ void add_oracle_command(CLI::App& app) {
     const Scenario s = read_scenario(args->scenario);
     const OracleResult r = solve_full_information(s, Environment::realise(s));
     if (args->json)
-      std::cout << oracle_json(s, r).dump(2) << "\n";
+      std::cout << oracle_to_json(s, r).dump(2) << "\n";
     else
       print_text(s, r);
   });

@@ -1,6 +1,6 @@
 #include "commands/planner_flags.h"
 
-#include "eisp/input_error.h"
+#include "eisp/planning/option_overrides.h"
 #include "eisp/planning/planner.h"
 
 namespace eisp::cli {
@@ -31,24 +31,14 @@ void PlannerFlags::add_to(CLI::App& command, bool with_seed, bool with_policy) {
 void PlannerFlags::apply(Scenario& scenario) const {
   for (const auto& option : choice_options()) {
     const auto it = choices_.find(option.key);
-    if (it != choices_.end() && it->second) scenario.planner.*option.field = *it->second;
+    if (it != choices_.end() && it->second) override_choice(scenario, option, *it->second, option.flag);
   }
   for (const auto& option : numeric_options()) {
     const auto it = options_.find(option.key);
     if (it == options_.end() || it->second->count() == 0) continue;
-    const double v = values_.at(option.key);
-    check_option(option, v, option_flag(option));
-    scenario.planner.*option.field = v;
-    if (std::string(option.key) == "geometric_p") scenario.planner.service_energy.reset();
+    override_option(scenario, option, values_.at(option.key), option_flag(option));
   }
-  if (service_energy_) {
-    const int to_goal = scenario.grid.least_energy_from(scenario.start)[scenario.goal];
-    if (*service_energy_ < 0 || scenario.energy - *service_energy_ < to_goal)
-      throw InputError("--service-energy", std::to_string(*service_energy_) +
-                                               " leaves E_eps below the least energy to the goal, " +
-                                               std::to_string(to_goal));
-    scenario.planner.service_energy = service_energy_;
-  }
+  if (service_energy_) override_service_energy(scenario, *service_energy_, "--service-energy");
 }
 
 }  // namespace eisp::cli

@@ -20,26 +20,6 @@ namespace {
 constexpr const char* kFormat = "eisp-evaluation";
 constexpr int kVersion = 2;  // 2: a row per (scenario, policy)
 
-json row_to_json(const ScenarioRow& r) {
-  return {{"case", r.case_index + 1},
-          {"index", r.index},
-          {"seed", r.seed},
-          {"policy", r.policy},
-          {"targets_present", r.targets_present},
-          {"fi_serviced", r.fi_serviced},
-          {"fi_reward", r.fi_reward},
-          {"fi_energy_used", r.fi_energy_used},
-          {"serviced", r.serviced},
-          {"reward", r.reward},
-          {"energy_used", r.energy_used},
-          {"moves", r.moves},
-          {"reached_goal", r.reached_goal},
-          {"simulated", r.simulated},
-          {"service_energy", r.service_energy ? json(*r.service_energy) : json(nullptr)},
-          {"regret", r.regret()},
-          {"unproven_steps", r.unproven_steps}};
-}
-
 ScenarioRow row_from_json(const json& j) {
   ScenarioRow r;
   r.case_index = j.at("case").get<int>() - 1;
@@ -63,9 +43,29 @@ ScenarioRow row_from_json(const json& j) {
 
 }  // namespace
 
+json scenario_row_to_json(const ScenarioRow& r) {
+  return {{"case", r.case_index + 1},
+          {"index", r.index},
+          {"seed", r.seed},
+          {"policy", r.policy},
+          {"targets_present", r.targets_present},
+          {"fi_serviced", r.fi_serviced},
+          {"fi_reward", r.fi_reward},
+          {"fi_energy_used", r.fi_energy_used},
+          {"serviced", r.serviced},
+          {"reward", r.reward},
+          {"energy_used", r.energy_used},
+          {"moves", r.moves},
+          {"reached_goal", r.reached_goal},
+          {"simulated", r.simulated},
+          {"service_energy", r.service_energy ? json(*r.service_energy) : json(nullptr)},
+          {"regret", r.regret()},
+          {"unproven_steps", r.unproven_steps}};
+}
+
 json evaluation_to_json(const Evaluation& ev) {
   json rows = json::array();
-  for (const auto& r : ev.rows) rows.push_back(row_to_json(r));
+  for (const auto& r : ev.rows) rows.push_back(scenario_row_to_json(r));
   return {{"format", kFormat},
           {"version", kVersion},
           {"seed", ev.seed},

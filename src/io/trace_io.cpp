@@ -31,6 +31,35 @@ json symbol_json(const Refinement& ref, SymbolId m) {
 
 }  // namespace
 
+json knowledge_to_json(const Scenario& s, const std::vector<SymbolId>& knowledge) {
+  return grid_map(s.grid, [&](CellId x) { return symbol_json(s.refinement, knowledge[x]); });
+}
+
+json environment_to_json(const Scenario& s, const Environment& environment) {
+  const Refinement& ref = s.refinement;
+  return grid_map(s.grid, [&](CellId x) {
+    json chain = json::array();
+    for (int d = ref.depth(); d >= 0; --d) chain.push_back(ref.name(environment.symbol(x, d)));
+    return chain;
+  });
+}
+
+json allocation_to_json(const EnergySplit& a, bool pooled) {
+  if (pooled) return {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", nullptr}, {"E_eps", nullptr}, {"N", nullptr}};
+  return {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", a.E_kappa}, {"E_eps", a.E_eps}, {"N", a.N}};
+}
+
+json result_to_json(const MissionSummary& r) {
+  return {{"reached_goal", r.reached_goal},
+          {"service_reward", r.service_reward},
+          {"targets_serviced", r.targets_serviced},
+          {"moves", r.moves},
+          {"motion_energy_used", r.motion_energy_used},
+          {"service_energy_used", r.service_energy_used},
+          {"planning_ms", r.planning_ms},
+          {"decide_ms", r.decide_ms}};
+}
+
 json step_to_json(const Scenario& s, const StepRecord& step) {
   const Grid& g = s.grid;
   json j;
@@ -42,9 +71,7 @@ json step_to_json(const Scenario& s, const StepRecord& step) {
   j["energy_left"] = step.energy_left;
   j["serviced"] =
       step.serviced ? json{{"symbol", step.serviced->symbol}, {"reward", step.serviced->reward}} : json(nullptr);
-  j["knowledge"] = step.knowledge.empty()
-                       ? json(nullptr)
-                       : grid_map(g, [&](CellId x) { return symbol_json(s.refinement, step.knowledge[x]); });
+  j["knowledge"] = step.knowledge.empty() ? json(nullptr) : knowledge_to_json(s, step.knowledge);
   j["rewards"] = step.rewards ? grid_map(g, [&](CellId x) { return (*step.rewards)[x]; }) : json(nullptr);
   if (step.plan) {
     json plan = json::array();
@@ -74,25 +101,14 @@ json step_to_json(const Scenario& s, const StepRecord& step) {
 json trace_to_json(const Scenario& s, const MissionTrace& trace) {
   const Grid& g = s.grid;
   const Refinement& ref = s.refinement;
-  const EnergySplit& a = trace.allocation;
   json j;
   json policy = trace.policy_options.is_object() ? trace.policy_options : json::object();
   policy["name"] = trace.policy;
   j["policy"] = policy;
-  if (trace.pooled)
-    j["allocation"] = {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", nullptr}, {"E_eps", nullptr}, {"N", nullptr}};
-  else
-    j["allocation"] = {{"E", a.E}, {"E_goal", a.E_goal}, {"E_kappa", a.E_kappa}, {"E_eps", a.E_eps}, {"N", a.N}};
+  j["allocation"] = allocation_to_json(trace.allocation, trace.pooled);
   j["product"] =
       trace.product ? json{{"nodes", trace.product->first}, {"edges", trace.product->second}} : json(nullptr);
-  if (trace.environment)
-    j["environment"] = grid_map(g, [&](CellId x) {
-      json chain = json::array();
-      for (int d = ref.depth(); d >= 0; --d) chain.push_back(ref.name(trace.environment->symbol(x, d)));
-      return chain;
-    });
-  else
-    j["environment"] = nullptr;
+  j["environment"] = trace.environment ? environment_to_json(s, *trace.environment) : json(nullptr);
   // Beyond SPEC §5, for viewers: the world's fixed facts.
   j["grid"] = {{"rows", g.rows()}, {"cols", g.cols()}};
   j["start"] = cell_json(g, s.start);
@@ -104,15 +120,7 @@ json trace_to_json(const Scenario& s, const MissionTrace& trace) {
   json steps = json::array();
   for (const auto& step : trace.steps) steps.push_back(step_to_json(s, step));
   j["steps"] = std::move(steps);
-  const MissionSummary& r = trace.result;
-  j["result"] = {{"reached_goal", r.reached_goal},
-                 {"service_reward", r.service_reward},
-                 {"targets_serviced", r.targets_serviced},
-                 {"moves", r.moves},
-                 {"motion_energy_used", r.motion_energy_used},
-                 {"service_energy_used", r.service_energy_used},
-                 {"planning_ms", r.planning_ms},
-                 {"decide_ms", r.decide_ms}};
+  j["result"] = result_to_json(trace.result);
   return j;
 }
 

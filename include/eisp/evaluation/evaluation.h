@@ -130,6 +130,8 @@ std::vector<std::vector<CaseSummary>> summarise(const Evaluation& evaluation);
 // ours when known.
 std::string markdown_table(const Evaluation& evaluation);
 std::string rows_csv(const Evaluation& evaluation);
+// One row as in results.json: case (1-based), index, seed, policy, the F.I. and policy outcomes, regret.
+nlohmann::json scenario_row_to_json(const ScenarioRow& row);
 nlohmann::json evaluation_to_json(const Evaluation& evaluation);
 Evaluation evaluation_from_json(const nlohmann::json& document, const std::string& source);
 

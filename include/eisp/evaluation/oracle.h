@@ -2,6 +2,7 @@
 // exactly, the start -> goal walk and the targets serviced on it that maximise the service reward.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -44,5 +45,9 @@ OracleResult solve_full_information(const Scenario& scenario, const Environment&
 // service arcs); exponentially slower, for cross-checks on small instances. Returns the
 // optimal service reward; throws std::runtime_error if CBC does not prove optimality.
 double solve_full_information_milp(const Scenario& scenario, const Environment& environment);
+
+// The plan as `eisp oracle --json` prints it: path, serviced targets (cell, symbol, reward,
+// service_energy, step), service reward, targets serviced and present, the energies used.
+nlohmann::json oracle_to_json(const Scenario& scenario, const OracleResult& result);
 
 }  // namespace eisp

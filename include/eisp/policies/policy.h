@@ -56,6 +56,8 @@ class PlanningPolicy : public Policy {
 
 // Policies by name (SPEC §7): "eisp" (default), "eisp-adaptive", "greedy", ...
 std::vector<std::string> policy_names();
+// Throws InputError(path) for an unknown name or one given twice (a list of policies to compare).
+void check_policy_list(const std::vector<std::string>& names, const std::string& path);
 // Throws InputError("policy") for an unknown name. The scenario must outlive the policy.
 std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario);
 // The policy the scenario's options name (planner.policy).
