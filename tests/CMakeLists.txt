@@ -19,7 +19,7 @@ endfunction()
 
 eisp_add_test(test_model test_refinement.cpp test_tracking.cpp test_energy_split.cpp test_product_dag.cpp test_rewards.cpp)
 eisp_add_test(test_planners test_planner_contract.cpp)
-eisp_add_test(test_mission test_mission.cpp)
+eisp_add_test(test_mission test_mission.cpp test_external.cpp)
 eisp_add_test(test_policies test_policies.cpp)
 eisp_add_test(test_io test_scenario_io.cpp test_cli.cpp)
 eisp_add_test(test_oracle test_oracle.cpp test_generator.cpp)
