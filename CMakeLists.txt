@@ -12,6 +12,7 @@ option(EISP_BUILD_TESTS "Build the test suite" ON)
 option(EISP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(EISP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EISP_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+option(EISP_BUILD_PYTHON "Build the Python module eisp into build/python (pybind11; not under EISP_SANITIZE)" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
@@ -26,8 +27,14 @@ if(EISP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps)
+# A sanitized library cannot be loaded into an uninstrumented Python interpreter.
+if(EISP_BUILD_PYTHON AND NOT EISP_SANITIZE)
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)
 
 if(EISP_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core
   clang clang-format libclang-rt-14-dev
   chromium
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

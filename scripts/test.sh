@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/format.sh
 bash scripts/build.sh -DEISP_BUILD_TESTS=ON -DEISP_BUILD_BENCHMARKS=ON
+bash scripts/python_install.sh  # `import eisp` from any folder (docs/python.md)
 ctest --test-dir build --output-on-failure --no-tests=error -j"$(nproc)"
 bash scripts/sanitize.sh
 fuzz_seconds="${EISP_FUZZ_SECONDS:-60}"

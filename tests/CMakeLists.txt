@@ -42,3 +42,30 @@ add_test(NAME slurm_cluster
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cluster_test.sh $<TARGET_FILE:eisp_cli>
           ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300)
+
+# The Python module (SPEC §8): pytest (Debian's python3-pytest) on tests/python/, one CTest test
+# per file, with the module from build/python and fixtures as for the C++ tests.
+if(TARGET eisp_python)
+  set(EISP_PYTEST ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+  set(EISP_PYTEST_ENV
+    "PYTHONPATH=${EISP_PYTHON_DIR}" "PYTHONDONTWRITEBYTECODE=1" "EISP_BINARY=$<TARGET_FILE:eisp_cli>"
+    "EISP_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios" "EISP_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
+    "EISP_DOCS=${PROJECT_SOURCE_DIR}/docs")
+  foreach(file test_api test_run_matches_cli test_external test_gil)
+    add_test(NAME python_${file} COMMAND ${EISP_PYTEST} ${CMAKE_CURRENT_SOURCE_DIR}/python/${file}.py)
+    set_tests_properties(python_${file} PROPERTIES TIMEOUT 600 ENVIRONMENT "${EISP_PYTEST_ENV}")
+  endforeach()
+  # `import eisp` from an empty folder, for the python3 on PATH and /usr/bin/python3 (after
+  # scripts/python_install.sh, which the README's commands run).
+  add_test(NAME python_installed COMMAND ${EISP_PYTEST} ${CMAKE_CURRENT_SOURCE_DIR}/python_installed)
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONDONTWRITEBYTECODE=1;EISP_PYTHON_DIR=${EISP_PYTHON_DIR};EISP_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")
+endif()
+# The installed CMake package and examples/robot_loop built against it (not under sanitizers:
+# the example is built without them).
+if(NOT EISP_SANITIZE)
+  add_test(NAME package_robot_loop
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/robot_loop_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:eisp_cli> ${CMAKE_CURRENT_BINARY_DIR}/package)
+  set_tests_properties(package_robot_loop PROPERTIES TIMEOUT 600)
+endif()
