@@ -46,6 +46,8 @@ if mode == "uninstall":
 if not module.endswith(suffix):
     sys.exit(f"python_install: {who} loads extension modules *{suffix}, but the module is {os.path.basename(module)}")
 lines = [folder]
+# NumPy of the interpreter's own, not one reached through Debian's folder (an earlier eisp.pth).
+sys.path = [p for p in sys.path if os.path.realpath(p) != debian]
 if importlib.util.find_spec("numpy") is None:
     # Debian's NumPy (python3-numpy) fits an interpreter of the same ABI.
     if glob.glob(os.path.join(debian, "numpy", "core", "_multiarray_umath" + suffix)):
