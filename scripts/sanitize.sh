@@ -16,5 +16,7 @@ cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 # Any report fails its test: halt at the first error, leaks included.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-# Tests of targets not built here are registered as *_NOT_BUILT placeholders: skip those.
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster"
+# Tests of targets not built here are registered as *_NOT_BUILT placeholders: skip those. The
+# time-limit property tests (a step's own clock against its slack) run in the Release suite only:
+# the sanitizers slow every node, not the clock.
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds"

@@ -16,7 +16,13 @@ function(eisp_add_test name)
     EISP_PROJECT_VERSION="${PROJECT_VERSION}"
     EISP_DOCS="${PROJECT_SOURCE_DIR}/docs")
   add_dependencies(${name} eisp_cli)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The time-limit property tests read each step's own clock: they run alone (RUN_SERIAL), so
+  # that another test on the other core cannot stretch a step past its slack.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*TimeLimitHolds*" PROPERTIES TIMEOUT 300)
+  if(name STREQUAL "test_safety")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*TimeLimitHolds*"
+                         PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
 endfunction()
 
 eisp_add_test(test_model test_refinement.cpp test_tracking.cpp test_energy_split.cpp test_product_dag.cpp test_rewards.cpp)
