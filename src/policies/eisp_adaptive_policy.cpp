@@ -33,8 +33,8 @@ std::vector<double> EispAdaptivePolicy::rewards(const World& world) const {
                                spare_targets(*scenario_, world, world.energy_left()));
 }
 
-PlanRequest EispAdaptivePolicy::request(const World& world, const std::vector<double>& rewards) const {
-  return request_from(dag_.find(world.cell(), planning_energy(world, world.energy_left())), rewards);
+ProductNode EispAdaptivePolicy::source(const World& world) const {
+  return dag_.find(world.cell(), planning_energy(world, world.energy_left()));
 }
 
 EispAdaptivePolicy::Solved EispAdaptivePolicy::solve_at(const World& world, int energy) {

@@ -72,8 +72,8 @@ std::vector<double> EispPolicy::rewards(const World& world) const {
   return reward_model_.compute(world.knowledge(), world.visited());
 }
 
-PlanRequest EispPolicy::request(const World& world, const std::vector<double>& rewards) const {
-  return request_from(dag_.find(world.cell(), *world.motion_energy_left()), rewards);
+ProductNode EispPolicy::source(const World& world) const {
+  return dag_.find(world.cell(), *world.motion_energy_left());
 }
 
 Decision EispPolicy::decide(const World& world) {

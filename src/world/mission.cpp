@@ -94,8 +94,7 @@ PlanRequest Mission::request(const std::vector<double>& rewards) const {
 }
 
 ProductNode Mission::node() const {
-  const int e = world_.move_energy_left();
-  return dag().find(world_.cell(), e);
+  return planning().source(world_);
 }
 
 PlanResult Mission::plan() {

@@ -25,7 +25,7 @@ class EispAdaptivePolicy final : public PlanningPolicy {
   Decision decide(const World& world) override;
 
   std::vector<double> rewards(const World& world) const override;
-  PlanRequest request(const World& world, const std::vector<double>& rewards) const override;
+  ProductNode source(const World& world) const override;
 
  private:
   // R(x) and the optimum from the robot's cell with `energy` left.

@@ -24,7 +24,7 @@ class EispPolicy final : public PlanningPolicy {
   Decision decide(const World& world) override;
 
   std::vector<double> rewards(const World& world) const override;
-  PlanRequest request(const World& world, const std::vector<double>& rewards) const override;
+  ProductNode source(const World& world) const override;
 
  private:
   EispPolicy(const Scenario& scenario, const EnergySplit& split, Planner* planner);

@@ -47,8 +47,12 @@ class Policy {
 class PlanningPolicy : public Policy {
  public:
   virtual std::vector<double> rewards(const World& world) const = 0;
+  // The product node the robot's state plans from.
+  virtual ProductNode source(const World& world) const = 0;
   // The planning request from the robot's current state with `rewards` (which must outlive it).
-  virtual PlanRequest request(const World& world, const std::vector<double>& rewards) const = 0;
+  PlanRequest request(const World& world, const std::vector<double>& rewards) const {
+    return request_from(source(world), rewards);
+  }
   const ProductDag& dag() const { return dag_; }
   std::optional<std::pair<int, int>> product_size() const override {
     return std::pair{dag_.node_count(), dag_.edge_count()};
