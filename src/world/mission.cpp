@@ -143,16 +143,16 @@ MissionTrace run_mission(const Scenario& scenario, const MissionOptions& options
   trace.product = mission.policy().product_size();
   trace.environment = mission.environment();
   if (options.on_start) options.on_start(mission);
+  double planning_ms = 0, decide_ms = 0;
   for (;;) {
     StepRecord step = take_step(mission, options.keep_maps);
-    if (step.plan) trace.result.planning_ms += step.plan->solve_ms;
-    trace.result.decide_ms += step.decide_ms;
+    if (step.plan) planning_ms += step.plan->solve_ms;
+    decide_ms += step.decide_ms;
     if (options.on_step) options.on_step(step);
     const bool done = step.cell == scenario.goal;  // the goal ends the mission at its arrival
     trace.steps.push_back(std::move(step));
     if (done) break;
   }
-  const double planning_ms = trace.result.planning_ms, decide_ms = trace.result.decide_ms;
   trace.result = mission.summary();
   trace.result.reached_goal = mission.at_goal();
   trace.result.planning_ms = planning_ms;

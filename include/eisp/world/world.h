@@ -81,7 +81,6 @@ class World {
   const std::vector<std::uint8_t>& serviced() const { return serviced_; }
   bool serviced_here() const { return serviced_now_; }
   const MissionSummary& summary() const { return summary_; }
-  MissionSummary& summary() { return summary_; }
 
  private:
   void refuse(const std::string& what) const;
