@@ -27,6 +27,11 @@ add_library(eisp
   policies/eisp_policy.cpp
   policies/eisp_adaptive_policy.cpp
   policies/greedy_policy.cpp
+  policies/belief.cpp
+  policies/full_information.cpp
+  policies/hindsight_policy.cpp
+  policies/pomcp_search.cpp
+  policies/pomcp_policy.cpp
   io/scenario_io.cpp
   io/trace_io.cpp
   io/atomic_file.cpp

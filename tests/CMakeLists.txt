@@ -21,6 +21,7 @@ eisp_add_test(test_model test_refinement.cpp test_tracking.cpp test_energy_split
 eisp_add_test(test_planners test_planner_contract.cpp)
 eisp_add_test(test_mission test_mission.cpp)
 eisp_add_test(test_policies test_policies.cpp)
+eisp_add_test(test_sampling test_sampling.cpp)
 eisp_add_test(test_io test_scenario_io.cpp test_cli.cpp)
 eisp_add_test(test_oracle test_oracle.cpp test_generator.cpp)
 eisp_add_test(test_evaluation test_evaluation.cpp)

@@ -13,7 +13,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 6> kOptions = {{
+const std::array<NumericOption, 10> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -27,6 +27,13 @@ const std::array<NumericOption, 6> kOptions = {{
      true, false},
     {"node_limit", "search-node limit of one planning step (bnb)", &PlannerOptions::node_limit, 1.0, true, 1e15, true,
      true},
+    {"samples", "hindsight: worlds sampled from the knowledge at each step", &PlannerOptions::samples, 1.0, true, 1e6,
+     true, true},
+    {"simulations", "pomcp: simulations of the search at each step", &PlannerOptions::simulations, 1.0, true, 1e9, true,
+     true},
+    {"exploration_c", "pomcp: UCB1 exploration constant", &PlannerOptions::exploration_c, 0.0, true, 1e6, true, false},
+    {"time_per_step_s", "hindsight, pomcp: wall-clock limit of one step's decision, seconds",
+     &PlannerOptions::time_per_step_s, 0.0, false, 1e6, true, false},
 }};
 
 std::vector<std::string> service_rules() {

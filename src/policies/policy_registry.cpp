@@ -3,21 +3,29 @@
 #include "eisp/policies/eisp_adaptive_policy.h"
 #include "eisp/policies/eisp_policy.h"
 #include "eisp/policies/greedy_policy.h"
+#include "eisp/policies/hindsight_policy.h"
 #include "eisp/policies/policy.h"
+#include "eisp/policies/pomcp_policy.h"
 
 namespace eisp {
 
-std::vector<std::string> policy_names() { return {"eisp", "eisp-adaptive", "greedy"}; }
+std::vector<std::string> policy_names() {
+  return {"eisp", "eisp-adaptive", "greedy", "hindsight", "pomcp"};
+}
 
 std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario) {
   if (name == "eisp") return std::make_unique<EispPolicy>(scenario);
   if (name == "eisp-adaptive") return std::make_unique<EispAdaptivePolicy>(scenario);
   if (name == "greedy") return std::make_unique<GreedyPolicy>(scenario);
+  if (name == "hindsight") return std::make_unique<HindsightPolicy>(scenario);
+  if (name == "pomcp") return std::make_unique<PomcpPolicy>(scenario);
   std::string names;
   for (const auto& n : policy_names()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("policy", "unknown policy \"" + std::string(name) + "\" (" + names + ")");
 }
 
-std::unique_ptr<Policy> make_policy(const Scenario& scenario) { return make_policy(scenario.planner.policy, scenario); }
+std::unique_ptr<Policy> make_policy(const Scenario& scenario) {
+  return make_policy(scenario.planner.policy, scenario);
+}
 
 }  // namespace eisp
