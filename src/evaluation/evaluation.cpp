@@ -42,7 +42,7 @@ ScenarioRow policy_row(const Scenario& base, const Environment& env, const std::
   options.keep_maps = false;
   int unproven = 0;
   options.on_step = [&unproven](const StepRecord& step) {
-    if (step.plan && !step.plan->proven_optimal()) ++unproven;
+    if ((step.plan && !step.plan->proven_optimal()) || step.at_limit) ++unproven;
   };
   const MissionTrace trace = run_mission(scenario, options, &env, std::move(chosen));
   const MissionSummary& r = trace.result;

@@ -118,6 +118,7 @@ Decision HindsightPolicy::decide(const World& world) {
   decided_t_ = -1;
   Decision d;
   d.next = decided_.next;
+  d.at_limit = last_.at_limit;
   return d;
 }
 

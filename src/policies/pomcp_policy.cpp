@@ -42,6 +42,7 @@ Decision PomcpPolicy::decide(const World& world) {
     d.next = search_.best_action(world);
   }
   searched_t_ = -1;
+  d.at_limit = search_.at_limit();
   return d;
 }
 

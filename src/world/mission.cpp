@@ -128,6 +128,7 @@ StepRecord take_step(Mission& mission, bool keep_maps) {
     if (keep_maps) step.rewards = std::move(d.rewards);
     step.plan = std::move(d.plan);
     step.intended = std::move(d.intended);
+    step.at_limit = d.at_limit;
   }
   step.decide_ms = mission.decide_ms();
   return step;

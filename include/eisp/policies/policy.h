@@ -22,6 +22,7 @@ struct Decision {
   std::optional<std::vector<double>> rewards;  // R(x) the decision used, if the policy has them
   std::optional<PlanResult> plan;              // the coverage plan it solved, if any
   std::vector<CellId> intended;                // cells to the goal it intends (current first), if any
+  bool at_limit = false;                       // its time limit cut the work short (may vary with load)
 };
 
 class Policy {

@@ -32,6 +32,7 @@ struct StepRecord {
   std::optional<PlanResult> plan;              // the coverage plan, for policies that solve one
   std::vector<CellId> intended;                // the policy's cells to the goal, if it has them
   double decide_ms = 0;                        // the policy's time at this arrival
+  bool at_limit = false;                       // the policy's time limit cut its decision short
 };
 
 struct MissionTrace {
