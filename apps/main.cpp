@@ -7,6 +7,7 @@
 
 #include "commands/commands.h"
 #include "eisp/input_error.h"
+#include "eisp/utf8_text.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
       "(Kamale, Haesaert, Vasile, CDC 2023). A robot with a fixed energy budget searches a grid for\n"
       "hidden targets, re-planning a maximum-reward path to its goal at every step."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "eisp 0.1.0");
+  app.set_version_flag("--version", "eisp " EISP_VERSION);
   eisp::cli::add_run_command(app);
   eisp::cli::add_plan_command(app);
   eisp::cli::add_bench_command(app);
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   eisp::cli::add_merge_command(app);
   eisp::cli::add_render_command(app);
   eisp::cli::add_replay_command(app);
+  eisp::cli::add_options_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -33,7 +35,7 @@ int main(int argc, char** argv) {
     std::cerr << "eisp: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "eisp: internal error: " << e.what() << "\n";
+    std::cerr << "eisp: internal error: " << eisp::utf8::escape_for_terminal(e.what()) << "\n";
     return 1;
   }
   return 0;

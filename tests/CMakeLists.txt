@@ -12,7 +12,9 @@ function(eisp_add_test name)
   target_compile_definitions(${name} PRIVATE
     EISP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     EISP_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios"
-    EISP_BINARY="$<TARGET_FILE:eisp_cli>")
+    EISP_BINARY="$<TARGET_FILE:eisp_cli>"
+    EISP_PROJECT_VERSION="${PROJECT_VERSION}"
+    EISP_DOCS="${PROJECT_SOURCE_DIR}/docs")
   add_dependencies(${name} eisp_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
@@ -24,7 +26,7 @@ eisp_add_test(test_policies test_policies.cpp)
 eisp_add_test(test_sampling test_sampling.cpp)
 eisp_add_test(test_io test_scenario_io.cpp test_cli.cpp)
 eisp_add_test(test_oracle test_oracle.cpp test_generator.cpp)
-eisp_add_test(test_evaluation test_evaluation.cpp)
+eisp_add_test(test_evaluation test_evaluation.cpp test_report_csv.cpp)
 eisp_add_test(test_milp test_milp.cpp)
 eisp_add_test(test_bnb test_bnb.cpp)
 
@@ -37,7 +39,14 @@ target_link_libraries(test_render PRIVATE eisp_render)
 add_test(NAME replay_browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_browser_test.sh $<TARGET_FILE:eisp_cli>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/trace_small.json ${CMAKE_CURRENT_BINARY_DIR}/browser 16 4)
-set_tests_properties(replay_browser PROPERTIES TIMEOUT 300)
+add_test(NAME replay_browser_pooled
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_browser_test.sh $<TARGET_FILE:eisp_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/trace_pooled.json ${CMAKE_CURRENT_BINARY_DIR}/browser_pooled 16 4)
+# Scenarios whose names are markup: `eisp run --trace`, then the page must run none of them.
+add_test(NAME replay_browser_names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_names_test.sh $<TARGET_FILE:eisp_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/names ${CMAKE_CURRENT_BINARY_DIR}/browser_names)
+set_tests_properties(replay_browser replay_browser_pooled replay_browser_names PROPERTIES TIMEOUT 300)
 # Cluster runs (SPEC §9) on a real single-node SLURM that the test starts and stops (as root).
 add_test(NAME slurm_cluster
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cluster_test.sh $<TARGET_FILE:eisp_cli>

@@ -13,7 +13,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 10> kOptions = {{
+const std::array<NumericOption, 11> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -27,6 +27,10 @@ const std::array<NumericOption, 10> kOptions = {{
      true, false},
     {"node_limit", "search-node limit of one planning step (bnb)", &PlannerOptions::node_limit, 1.0, true, 1e15, true,
      true},
+    {"reserve_services",
+     "eisp-adaptive: the coverage plan leaves energy for this many of the cheapest services unspent (while there "
+     "is that much to spare)",
+     &PlannerOptions::reserve_services, 0.0, true, 1000.0, true, true},
     {"samples", "hindsight: worlds sampled from the knowledge at each step", &PlannerOptions::samples, 1.0, true, 1e6,
      true, true},
     {"simulations", "pomcp: simulations of the search at each step", &PlannerOptions::simulations, 1.0, true, 1e9, true,
@@ -37,15 +41,15 @@ const std::array<NumericOption, 10> kOptions = {{
 }};
 
 std::vector<std::string> service_rules() {
-  return {"value", "always"};
+  return {"always", "value"};
 }
 
 const std::array<ChoiceOption, 3> kChoices = {{
     {"policy", "--policy", "who decides where to go (SPEC §7)", &PlannerOptions::policy, &policy_names},
     {"backend", "--planner", "planner backend of the policies that plan", &PlannerOptions::backend, &planner_names},
     {"service_rule", "--service-rule",
-     "eisp-adaptive: service a target when its reward is at least what its energy is worth to the plan (value), "
-     "or whenever affordable (always)",
+     "eisp-adaptive: service whenever the pool affords it (always), or when the reward is at least what its energy is "
+     "worth to the coverage plan (value)",
      &PlannerOptions::service_rule, &service_rules},
 }};
 
@@ -96,6 +100,21 @@ std::string option_flag(const NumericOption& o) {
   std::string flag = "--";
   for (const char* c = o.key; *c; ++c) flag += (*c == '_') ? '-' : *c;
   return flag;
+}
+
+std::string options_markdown() {
+  const PlannerOptions defaults;
+  std::string out = "| key | flag | range | default | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& o : numeric_options())
+    out += "| `" + std::string(o.key) + "` | `" + option_flag(o) + "` | " + option_range(o) +
+           (o.whole_number ? ", whole" : "") + " | " + number(defaults.*o.field) + " | " + o.description + " |\n";
+  for (const auto& o : choice_options())
+    out += "| `" + std::string(o.key) + "` | `" + o.flag + "` | " + choice_list(o, ", ") + " | " + defaults.*o.field +
+           " | " + o.description + " |\n";
+  out +=
+      "| (`energy_split.service_energy`) | `--service-energy` | `E_eps >= E_goal` | drawn | fixes `E_kappa` "
+      "instead of drawing it (Alg. 2) |\n";
+  return out;
 }
 
 }  // namespace eisp

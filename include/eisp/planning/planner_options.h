@@ -12,20 +12,21 @@
 namespace eisp {
 
 struct PlannerOptions {
-  double lambda = 0.5;                 // sensing discount lambda^d (SPEC §3.4)
-  double exploration_reward = 0.1;     // r_eps (SPEC §3.3)
-  double seed = 1;                     // energy-split seed (an integer; double for the table)
-  double geometric_p = 0.5;            // Alg. 2 draw parameter
-  std::optional<int> service_energy;   // fixes E_kappa instead of drawing it
-  double time_limit_s = 10;            // wall clock per planning step
-  double node_limit = 1e12;            // search nodes per planning step (bnb)
-  std::string backend = "bnb";         // planner backend name
-  std::string policy = "eisp";         // who decides (SPEC §7)
-  std::string service_rule = "value";  // eisp-adaptive's service rule
-  double samples = 16;                 // hindsight: sampled worlds per step (SPEC §7)
-  double simulations = 400;            // pomcp: simulations per step
-  double exploration_c = 8;            // pomcp: UCB1 exploration constant
-  double time_per_step_s = 1;          // hindsight, pomcp: wall-clock limit of one step's decision
+  double lambda = 0.5;                  // sensing discount lambda^d (SPEC §3.4)
+  double exploration_reward = 0.1;      // r_eps (SPEC §3.3)
+  double seed = 1;                      // energy-split seed (an integer; double for the table)
+  double geometric_p = 0.5;             // Alg. 2 draw parameter
+  std::optional<int> service_energy;    // fixes E_kappa instead of drawing it
+  double time_limit_s = 10;             // wall clock per planning step
+  double node_limit = 1e12;             // search nodes per planning step (bnb)
+  double reserve_services = 1;          // eisp-adaptive: cheapest services the plan's moves leave energy for
+  std::string backend = "bnb";          // planner backend name
+  std::string policy = "eisp";          // who decides (SPEC §7)
+  std::string service_rule = "always";  // eisp-adaptive's service rule (docs/policies.md)
+  double samples = 16;                  // hindsight: sampled worlds per step (SPEC §7)
+  double simulations = 400;             // pomcp: simulations per step
+  double exploration_c = 8;             // pomcp: UCB1 exploration constant
+  double time_per_step_s = 1;           // hindsight, pomcp: wall-clock limit of one step's decision
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }
 };
@@ -55,6 +56,8 @@ std::span<const NumericOption> numeric_options();
 std::span<const ChoiceOption> choice_options();
 // Throws InputError(path) unless `value` is one of the option's choices.
 void check_choice(const ChoiceOption& option, const std::string& value, const std::string& path);
+// The option table of docs/formats.md, made from the registry (`eisp options` prints it).
+std::string options_markdown();
 // The choices joined by `separator`, e.g. "bnb|milp|brute".
 std::string choice_list(const ChoiceOption& option, const std::string& separator = "|");
 // Throws InputError("planner.<key>") when `value` is outside the option's range.
