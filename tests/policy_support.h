@@ -98,7 +98,9 @@ inline Scenario random_world(std::uint64_t seed) {
         {"targets",
          {{"Fossil", {{"reward", 8}, {"service_energy", 3}}}, {"Biomarker", {{"reward", 6}, {"service_energy", 2}}}}},
         {"environment", {{"seed", seed * 7 + 1}, {"cells", cells}}},
-        {"planner", {{"seed", seed}, {"lambda", pick(2) ? 0.5 : 0.8}}}};
+        // Fewer samples and simulations than the defaults keep the sampling policies' contract
+        // tests quick (the rules hold whatever the count).
+        {"planner", {{"seed", seed}, {"lambda", pick(2) ? 0.5 : 0.8}, {"samples", 16}, {"simulations", 200}}}};
     return scenario_from_json(doc);
   }
 }

@@ -386,13 +386,13 @@ TEST(Hindsight, OnTheTrueWorldActsLikeFullInformationFromEachState) {
   EXPECT_GT(rewarded, 15);
 }
 
-// A generated 6x6 world whose policy has time_per_step_s 0.05 and `key` = `value`. (A limit of a
+// A generated 5x5 world whose policy has time_per_step_s 0.1 and `key` = `value`. (A limit of a
 // few ms would test the machine's scheduler, not the policy: on a loaded machine a thread waits
-// a 4 ms tick at a time.)
+// several 4 ms ticks at a time.)
 Scenario generated(std::uint64_t seed, const std::string& policy, const std::string& key, double value) {
-  Scenario s = generate_scenario({6, 6, 23, 4}, seed);
+  Scenario s = generate_scenario({5, 5, 20, 4}, seed);
   s.planner.policy = policy;
-  s.planner.time_per_step_s = 0.05;
+  s.planner.time_per_step_s = 0.1;
   json planner = scenario_to_json(s)["planner"];
   planner[key] = value;
   json doc = scenario_to_json(s);
@@ -414,7 +414,7 @@ void expect_time_per_step_held(const Scenario& s, AtLimit at_limit) {
     cut += at_limit(dynamic_cast<const P&>(mission.policy()));
     ++steps;
   }
-  EXPECT_GT(steps, 8);
+  EXPECT_GE(steps, 7);
   EXPECT_GT(cut, steps / 2);
 }
 

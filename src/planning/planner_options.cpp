@@ -18,8 +18,8 @@ const std::array<NumericOption, 11> kOptions = {{
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
      &PlannerOptions::exploration_reward, 0.0, false, 1e12, true, false},
-    {"seed", "seed of the energy-split draw (Alg. 2)", &PlannerOptions::seed, 0.0, true, 9007199254740991.0, true,
-     true},
+    {"seed", "seed of the energy-split draw (Alg. 2) and of the sampling policies' draws", &PlannerOptions::seed, 0.0,
+     true, 9007199254740991.0, true, true},
     // p >= 0.01 bounds the work of Alg. 2's redraws (about 1/p per geometric draw).
     {"geometric_p", "parameter p of the Geometric(p) draws of the energy split", &PlannerOptions::geometric_p, 0.01,
      true, 1.0, true, false},

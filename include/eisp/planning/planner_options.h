@@ -23,9 +23,9 @@ struct PlannerOptions {
   std::string backend = "bnb";          // planner backend name
   std::string policy = "eisp";          // who decides (SPEC §7)
   std::string service_rule = "always";  // eisp-adaptive's service rule (docs/policies.md)
-  double samples = 16;                  // hindsight: sampled worlds per step (SPEC §7)
-  double simulations = 400;             // pomcp: simulations per step
-  double exploration_c = 8;             // pomcp: UCB1 exploration constant
+  double samples = 64;                  // hindsight: sampled worlds per step (SPEC §7)
+  double simulations = 1600;            // pomcp: simulations per step
+  double exploration_c = 4;             // pomcp: UCB1 exploration constant
   double time_per_step_s = 1;           // hindsight, pomcp: wall-clock limit of one step's decision
 
   std::uint64_t seed_value() const { return static_cast<std::uint64_t>(seed); }

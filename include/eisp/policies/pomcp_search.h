@@ -16,8 +16,8 @@
 namespace eisp {
 
 struct PomcpOptions {
-  int simulations = 400;
-  double exploration_c = 8;
+  int simulations = 1600;
+  double exploration_c = 4;
   double time_per_step_s = 1;
   std::uint64_t seed = 1;
   double lambda = 0.5;  // the default policy's discount of a cell's expected reward by its distance
