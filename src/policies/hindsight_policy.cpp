@@ -7,15 +7,6 @@
 
 namespace eisp {
 
-namespace {
-
-Deadline deadline_after(double seconds) {
-  return std::chrono::steady_clock::now() +
-         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
-}
-
-}  // namespace
-
 HindsightPolicy::HindsightPolicy(const Scenario& scenario, Sampler sampler)
     : scenario_(&scenario),
       sampler_(std::move(sampler)),

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace eisp {
 
@@ -102,7 +103,7 @@ CellId PomcpSearch::default_action(const SimState& s, bool allow_service) const 
   const int d = from_here[static_cast<std::size_t>(best)];
   for (int i = 0; i < count; ++i)
     if (g.cost(nb[i]) + (*distances_)(nb[i], best) == d) return nb[i];
-  return kNoCell;  // unreachable: `best` is the goal or a cell on a walk to it
+  throw std::logic_error("pomcp: no least-energy step towards the chosen cell");
 }
 
 double PomcpSearch::rollout(SimState& s) const {
@@ -159,9 +160,7 @@ double PomcpSearch::simulate(int node, SimState& s) {
 }
 
 void PomcpSearch::search(const World& world, bool may_service) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>(options_.time_per_step_s));
+  const Deadline deadline = deadline_after(options_.time_per_step_s);
   nodes_.assign(1, Node{});
   simulations_run_ = 0;
   at_limit_ = false;

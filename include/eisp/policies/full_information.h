@@ -56,6 +56,11 @@ struct FiPlan {
 
 using Deadline = std::chrono::steady_clock::time_point;
 inline constexpr Deadline kNoDeadline = Deadline::max();
+// The time `seconds` from now.
+inline Deadline deadline_after(double seconds) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+}
 
 // The F.I. optimum from an arrival at `from` with `energy` left: an order of some of `targets`
 // (each at most once; a target on `from` may be serviced now, at distance 0) with the
