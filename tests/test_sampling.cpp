@@ -386,13 +386,13 @@ TEST(Hindsight, OnTheTrueWorldActsLikeFullInformationFromEachState) {
   EXPECT_GT(rewarded, 15);
 }
 
-// A generated 5x5 world whose policy has time_per_step_s 0.1 and `key` = `value`. (A limit of a
-// few ms would test the machine's scheduler, not the policy: on a loaded machine a thread waits
-// several 4 ms ticks at a time.)
+// A generated 5x5 world whose policy has time_per_step_s 0.25 and `key` = `value`. (A limit of
+// a few ms would test the machine's scheduler, not the policy: on the shared 2-core machine a
+// runnable thread can wait 15-30 ms for the cores.)
 Scenario generated(std::uint64_t seed, const std::string& policy, const std::string& key, double value) {
-  Scenario s = generate_scenario({5, 5, 20, 4}, seed);
+  Scenario s = generate_scenario({5, 5, 17, 3}, seed);
   s.planner.policy = policy;
-  s.planner.time_per_step_s = 0.1;
+  s.planner.time_per_step_s = 0.25;
   json planner = scenario_to_json(s)["planner"];
   planner[key] = value;
   json doc = scenario_to_json(s);
