@@ -19,7 +19,7 @@ function(eisp_add_test name)
   # The time-limit property tests read each step's own clock: they run alone (RUN_SERIAL), so
   # that another test on the other core cannot stretch a step past its slack.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*TimeLimitHolds*" PROPERTIES TIMEOUT 300)
-  if(name STREQUAL "test_safety")
+  if(name STREQUAL "test_safety" OR name STREQUAL "test_sampling")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*TimeLimitHolds*"
                          PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endif()

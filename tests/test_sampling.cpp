@@ -418,14 +418,14 @@ void expect_time_per_step_held(const Scenario& s, AtLimit at_limit) {
   EXPECT_GT(cut, steps / 2);
 }
 
-TEST(Hindsight, HoldsTheTimePerStep) {
+TEST(Hindsight, TimeLimitHoldsOnEveryStep) {
   expect_time_per_step_held<HindsightPolicy>(generated(3, "hindsight", "samples", 1e6),
                                              [](const HindsightPolicy& p) { return p.last_evaluation().at_limit; });
 }
 
 // ---- pomcp ----
 
-TEST(Pomcp, HoldsTheTimePerStep) {
+TEST(Pomcp, TimeLimitHoldsOnEveryStep) {
   expect_time_per_step_held<PomcpPolicy>(generated(3, "pomcp", "simulations", 1e9),
                                          [](const PomcpPolicy& p) { return p.last_search().at_limit(); });
 }
