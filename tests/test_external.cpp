@@ -125,7 +125,7 @@ TEST(ExternalObservations, MissionEqualsSimulatedForEveryPolicyOnManyWorlds) {
       ++missions;
     }
   }
-  EXPECT_EQ(missions, 36);
+  EXPECT_EQ(missions, 12 * 5);  // 12 worlds, 5 policies
 }
 
 TEST(ExternalObservations, BadObservationChangesNothing) {
