@@ -19,7 +19,7 @@ function(eisp_add_test name)
   # The time-limit property tests read each step's own clock: they run alone (RUN_SERIAL), so
   # that another test on the other core cannot stretch a step past its slack.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*TimeLimitHolds*" PROPERTIES TIMEOUT 300)
-  if(name STREQUAL "test_safety")
+  if(name STREQUAL "test_safety" OR name STREQUAL "test_sampling")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*TimeLimitHolds*"
                          PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
@@ -29,6 +29,7 @@ eisp_add_test(test_model test_refinement.cpp test_tracking.cpp test_energy_split
 eisp_add_test(test_planners test_planner_contract.cpp)
 eisp_add_test(test_mission test_mission.cpp test_external.cpp)
 eisp_add_test(test_policies test_policies.cpp)
+eisp_add_test(test_sampling test_sampling.cpp)
 eisp_add_test(test_io test_scenario_io.cpp test_cli.cpp)
 eisp_add_test(test_oracle test_oracle.cpp test_generator.cpp)
 eisp_add_test(test_evaluation test_evaluation.cpp test_report_csv.cpp)

@@ -13,13 +13,13 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 8> kOptions = {{
+const std::array<NumericOption, 12> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
      &PlannerOptions::exploration_reward, 0.0, false, 1e12, true, false},
-    {"seed", "seed of the energy-split draw (Alg. 2)", &PlannerOptions::seed, 0.0, true, 9007199254740991.0, true,
-     true},
+    {"seed", "seed of the energy-split draw (Alg. 2) and of the sampling policies' draws", &PlannerOptions::seed, 0.0,
+     true, 9007199254740991.0, true, true},
     // p >= 0.01 bounds the work of Alg. 2's redraws (about 1/p per geometric draw).
     {"geometric_p", "parameter p of the Geometric(p) draws of the energy split", &PlannerOptions::geometric_p, 0.01,
      true, 1.0, true, false},
@@ -33,6 +33,13 @@ const std::array<NumericOption, 8> kOptions = {{
      "eisp-adaptive: the coverage plan leaves energy for this many of the cheapest services unspent (while there "
      "is that much to spare)",
      &PlannerOptions::reserve_services, 0.0, true, 1000.0, true, true},
+    {"samples", "hindsight: worlds sampled from the knowledge at each step", &PlannerOptions::samples, 1.0, true, 1e6,
+     true, true},
+    {"simulations", "pomcp: simulations of the search at each step", &PlannerOptions::simulations, 1.0, true, 1e9, true,
+     true},
+    {"exploration_c", "pomcp: UCB1 exploration constant", &PlannerOptions::exploration_c, 0.0, true, 1e6, true, false},
+    {"time_per_step_s", "hindsight, pomcp: wall-clock limit of one step's decision, seconds",
+     &PlannerOptions::time_per_step_s, 0.0, false, 1e6, true, false},
 }};
 
 std::vector<std::string> service_rules() {
