@@ -388,6 +388,37 @@ TEST(Bnb, ProvenPlansDoNotDependOnTheThreadCount) {
   }
 }
 
+TEST(Bnb, WholeMissionsPlanTheSameForEveryThreadCount) {
+  // Generated 14x14 worlds with 25-30 spare moves: many steps reach the parallel passes, and their
+  // plans hold ties that the order of children of equal bound decides. Every step's plan is the
+  // same for 1 and 4 threads (seed 3 once differed at step 9, when the running sums kept the
+  // rounding of the subtrees each thread had searched).
+  for (const std::uint64_t seed : {1, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Scenario scenario = generate_scenario({14, 14, 56, 5}, seed);
+    Mission one(scenario), four(scenario);
+    BnbPlanner bnb1, bnb4;
+    for (int step = 0;; ++step) {
+      SCOPED_TRACE("step " + std::to_string(step));
+      one.arrive();
+      four.arrive();
+      ASSERT_EQ(one.at_goal(), four.at_goal());
+      if (one.at_goal()) break;
+      const auto rewards1 = one.rewards(), rewards4 = four.rewards();
+      PlanRequest r1 = one.request(rewards1), r4 = four.request(rewards4);
+      r1.threads = 1;
+      r4.threads = 4;
+      r1.time_limit_s = r4.time_limit_s = 600;
+      const PlanResult p1 = bnb1.solve(r1), p4 = bnb4.solve(r4);
+      ASSERT_EQ(p1.status, PlanStatus::optimal);
+      ASSERT_EQ(p4.status, PlanStatus::optimal);
+      ASSERT_EQ(p1.cells, p4.cells);
+      one.advance(p1);
+      four.advance(p4);
+    }
+  }
+}
+
 TEST(Bnb, EqualsBruteForceWithEveryThreadCountInTheParallelPasses) {
   BruteForcePlanner brute;
   for (int threads : {2, 4}) {

@@ -527,7 +527,11 @@ struct Search {
   // kTieTolerance of it in the search's own order (fixed by the tables, not by the threads
   // that made the proof), so that a proven step's plan does not depend on the thread count.
   // If the limits stop it first, the proof's plan stays.
-  void pick(ProductNode source, double J0) {
+  // The running sums are counted afresh first: the passes' apply/undo left rounding in them that
+  // depends on which thread searched which subtree, and the order of children of equal bound
+  // follows the last bits of their bounds.
+  void pick(ProductNode source, double J0, std::span<const double> rewards) {
+    recount(rewards);
     const double proven = best;
     std::vector<ProductNode> proof_plan = best_path;
     best = floor = proven - kTieTolerance * std::max(1.0, std::abs(proven));
@@ -734,7 +738,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (search.stopped) search.open_bound = upper;
     ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
     search.passes(upper, [&] { parallel.pass(); });
-    if (!search.stopped) search.pick(request.source, J0);
+    if (!search.stopped) search.pick(request.source, J0, request.rewards);
     critical_nodes_ = search.nodes - parallel.parallel + parallel.longest;
   }
   search.undo(dag.cell(request.source));
