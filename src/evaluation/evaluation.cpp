@@ -91,6 +91,10 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
   std::atomic<bool> failed{false};
   std::mutex progress_mutex;
   int done = 0;
+  const int jobs = std::max(1, std::min<int>(config.jobs, static_cast<int>(tasks.size())));
+  // Planner threads "every core" (0) means the cores shared among the jobs: a proven step's plan
+  // does not depend on the thread count, so the rows stay the same.
+  const int threads_per_job = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs);
   auto work = [&] {
     for (std::size_t t; !failed && (t = next.fetch_add(1)) < tasks.size();) {
       const Task& task = tasks[t];
@@ -107,6 +111,7 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
                ("case" + std::to_string(task.case_index + 1) + "_" + std::to_string(task.index) + ".json"))
                   .string(),
               scenario_to_json(s).dump(1) + "\n");
+        if (s.planner.threads == 0) s.planner.threads = threads_per_job;
         rows[t] = evaluate_scenario(s, task.case_index, task.index, seed, config.policies, config.simulate_all);
       } catch (...) {
         errors[t] = std::current_exception();
@@ -120,7 +125,6 @@ std::vector<ScenarioRow> run_evaluation(const EvaluationConfig& config) {
   };
   {
     std::vector<std::jthread> pool;
-    const int jobs = std::max(1, std::min<int>(config.jobs, static_cast<int>(tasks.size())));
     for (int i = 1; i < jobs; ++i) pool.emplace_back(work);
     work();
   }

@@ -11,7 +11,9 @@ import pytest
 
 import eisp
 
-TIMINGS = {"solve_ms", "decide_ms", "planning_ms"}
+# nodes_explored too: with several planner threads a parallel pass counts the nodes its threads
+# reach before the proof stops them, which depends on their interleaving (docs/formats.md).
+TIMINGS = {"solve_ms", "decide_ms", "planning_ms", "nodes_explored"}
 
 
 def env_path(name):
@@ -63,7 +65,7 @@ def generate(binary, tmp_path, rows, cols, energy, targets, seed):
 
 
 def without_timings(value):
-    """The value with every timing field (which varies from run to run) removed."""
+    """The value with every timing field (and the node count: both vary from run to run) removed."""
     if isinstance(value, dict):
         return {k: without_timings(v) for k, v in value.items() if k not in TIMINGS}
     if isinstance(value, list):

@@ -364,7 +364,7 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
 // 1 - (times the DP's best plan credits level d of c), over the levels the root has not reached.
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
-               const std::function<double(std::span<const ProductNode>)>& on_plan) {
+               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start) {
   // Measured on the 10x10..20x20 first steps at spare energy 16..30: a large first step
   // (the target is the incumbent's, often well below the optimum) and patience of 5.
   constexpr double kFirstTheta = 4.0;
@@ -387,6 +387,14 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
                               std::chrono::duration<double>(dps * kDpMargin * t.dp_seconds)) <=
            deadline;
   };
+  // A warm start (the last step's multipliers): the descent goes on from there, on the levels
+  // still free (not fixed at Delta by the root's view); the cold multipliers stay the best until
+  // the warm ones bound lower.
+  if (start.size() == t.nu.size() && dp_fits(3)) {
+    for (std::size_t i = 0; i < t.nu.size(); ++i)
+      if (t.nu[i] < t.delta[i]) t.nu[i] = std::clamp(start[i], 0.0, t.delta[i]);
+    rebuild(request, t);
+  }
   for (int it = 0; it < iterations && dp_fits(2); ++it) {
     const double L = root_bound(request, t, nearest);
     if (L < best - 1e-12) {

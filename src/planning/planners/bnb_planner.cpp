@@ -675,6 +675,18 @@ PlanResult untimely_result(const PlanRequest& request, const Coverage& coverage)
   return result;
 }
 
+// A step the passes did not prove in half its time: beams of growing width (4x the first's,
+// then 4x again) improve the incumbent until `until`, then the passes go on to the limit. A
+// beam keeps every partial plan it extended (width x depth entries): at most about 2^21.
+void widening_beams(Search& search, ProductNode source, double J0, Clock::time_point until, std::size_t width) {
+  constexpr std::size_t kMaxEntries = std::size_t{1} << 21;
+  const std::size_t max_width = kMaxEntries / (static_cast<std::size_t>(search.dag.energy(source)) + 1);
+  search.resume();
+  search.deadline = until;
+  for (; !search.stopped && width <= max_width; width *= 4) search.beam(source, J0, width);
+  if (search.status == PlanStatus::time_limit) search.stopped = false;  // the beams' own deadline
+}
+
 }  // namespace
 
 int BnbPlanner::threads_of(const PlanRequest& request) {
@@ -726,20 +738,40 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
     search.resume();
     search.node_limit = request.node_limit;
-    bnb_bound::tighten(request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline,
-                       [&](std::span<const ProductNode> plan) {
-                         search.offer_from_root(plan);
-                         return search.best - J0;
-                       });
+    bnb_bound::tighten(
+        request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline,
+        [&](std::span<const ProductNode> plan) {
+          search.offer_from_root(plan);
+          return search.best - J0;
+        },
+        settings_.warm_multipliers ? std::span<const double>(last_nu_) : std::span<const double>());
+    if (settings_.warm_multipliers) last_nu_ = tables_.nu;
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);
     search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
     if (search.stopped) search.open_bound = upper;
-    ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
-    search.passes(upper, [&] { parallel.pass(); });
+    std::int64_t parallel_nodes = 0, longest_nodes = 0;
+    const auto run_passes = [&](Clock::time_point until) {
+      search.deadline = until;
+      ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+      search.passes(upper, [&] { parallel.pass(); });
+      parallel_nodes += parallel.parallel;
+      longest_nodes += parallel.longest;
+    };
+    const bool widen = settings_.widening_beams && !search.stopped;
+    run_passes(widen ? start + (deadline - start) / 2 : deadline);
+    if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
+      widening_beams(search, request.source, J0, start + (deadline - start) * 3 / 4,
+                     4 * static_cast<std::size_t>(std::max(1, settings_.beam_width)));
+      search.open_bound = upper;  // the floors the passes proved are in upper
+      if (!search.stopped) {
+        search.resume();
+        run_passes(deadline);
+      }
+    }
     if (!search.stopped) search.pick(request.source, J0, request.rewards);
-    critical_nodes_ = search.nodes - parallel.parallel + parallel.longest;
+    critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
   }
   search.undo(dag.cell(request.source));
 

@@ -44,9 +44,10 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t);
 // none started unless it (and, at the end, restoring the best multipliers) is expected to end
 // before `deadline` (from the time the DP took so far). Each solve's best plan (a valid plan of the DAG) goes to
 // `on_plan`, which returns the target then known (e.g. raised by that plan). Leaves the tables
-// at the best multipliers found and returns their root_bound.
+// at the best multipliers found and returns their root_bound. `start`, when it holds a value per
+// level (the last step's multipliers), is where the descent begins on the levels not fixed.
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
-               const std::function<double(std::span<const ProductNode>)>& on_plan);
+               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start = {});
 
 }  // namespace eisp::bnb_bound

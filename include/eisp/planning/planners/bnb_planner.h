@@ -25,6 +25,12 @@ class BnbPlanner final : public Planner {
     double warmup_per_edge = 2.0;
     int tighten_iterations = 100;  // DP solves of the subgradient descent, at most
     int beam_width = 64;           // partial plans kept per depth by the beam search
+    // The subgradient descent of a step starts from the multipliers the last step of this planner
+    // ended with (the rewards change near the robot only), not from 0.
+    bool warm_multipliers = false;
+    // A step the passes have not proven in half its time limit: beams of growing width improve
+    // the incumbent until three quarters of it, then the passes go on.
+    bool widening_beams = true;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -91,6 +97,7 @@ class BnbPlanner final : public Planner {
   Settings settings_;
   Tables tables_;
   std::vector<SearchState> workers_;  // the other threads' states, kept between steps
+  std::vector<double> last_nu_;       // the multipliers the last Lagrangian stage ended with
   std::int64_t critical_nodes_ = 0;
 };
 
