@@ -255,9 +255,7 @@ struct StepStats {
 };
 
 // The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `backend`.
-StepStats mission_steps(const Scenario& scenario, const std::string& backend, double limit, int threads,
-                        int max_steps) {
-  auto planner = make_planner(backend);
+StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps) {
   Mission mission(scenario);
   StepStats st;
   for (; max_steps == 0 || st.steps < max_steps; ++st.steps) {
@@ -267,7 +265,7 @@ StepStats mission_steps(const Scenario& scenario, const std::string& backend, do
     PlanRequest request = mission.request(rewards);
     request.time_limit_s = limit;
     request.threads = threads;
-    const PlanResult r = planner->solve(request);
+    const PlanResult r = planner.solve(request);
     st.total_ms += r.solve_ms;
     st.max_ms = std::max(st.max_ms, r.solve_ms);
     const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
@@ -277,6 +275,10 @@ StepStats mission_steps(const Scenario& scenario, const std::string& backend, do
     mission.advance(r);
   }
   return st;
+}
+StepStats mission_steps(const Scenario& scenario, const std::string& backend, double limit, int threads,
+                        int max_steps) {
+  return mission_steps(scenario, *make_planner(backend), limit, threads, max_steps);
 }
 
 void print_mission(const char* world, const std::string& backend, double limit, const StepStats& st) {
@@ -311,6 +313,63 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::fflush(stdout);
 }
 
+BnbPlanner::Settings bnb_settings(bool widening_beams, bool warm_multipliers) {
+  BnbPlanner::Settings settings;
+  settings.widening_beams = widening_beams;
+  settings.warm_multipliers = warm_multipliers;
+  return settings;
+}
+
+// One hard first step on one thread, with the widening beams and without, in the same run.
+void incumbent_row(const RuntimeCase& c, double limit) {
+  const auto step = first_step(c);
+  std::printf("| %s | %d |", c.label().c_str(), c.spare());
+  for (const bool widen : {true, false}) {
+    BnbPlanner bnb(bnb_settings(widen, false));
+    PlanRequest request = step->request(limit);
+    request.threads = 1;
+    const PlanResult r = bnb.solve(request);
+    std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * (r.bound - r.objective) / r.bound,
+                std::string(to_string(r.status)).c_str());
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+// The incumbent and relaxation settings of bnb, each against the default in the same run.
+void bench_settings(const BenchArgs& args) {
+  std::printf(
+      "## Incumbents: hard first steps on one thread, widening beams on (default) and off (limit 1 s)\n\n"
+      "| grid | spare | J on | bound on | gap on | status on | J off | bound off | gap off | status off |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  const std::vector<RuntimeCase> hard =
+      args.quick ? std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 20)}
+                 : std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 28), RuntimeCase::with_spare(10, 30),
+                                            RuntimeCase::with_spare(20, 40), RuntimeCase::with_spare(20, 50)};
+  for (const auto& c : hard) incumbent_row(c, 1.0);
+  if (args.quick) {
+    std::printf("\n");
+    return;
+  }
+  std::printf(
+      "\n## Settings on whole missions, one thread\n\n"
+      "| world | setting | s per step | steps | proven | proven or within 0.1%% | total ms | slowest step ms | "
+      "median gap |\n|---|---|---|---|---|---|---|---|---|\n");
+  const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
+  const struct {
+    const char* name;
+    bool widen, warm;
+  } variants[] = {{"default", true, false}, {"no widening beams", false, false}, {"warm multipliers", true, true}};
+  for (const auto& v : variants) {
+    BnbPlanner bnb(bnb_settings(v.widen, v.warm));
+    const StepStats st = mission_steps(s24, bnb, 10, 1, 0);
+    std::printf("| 24x24 E=96 6 targets | %s | 10 | %d | %d | %d | %.0f | %.1f | %.4f%% |\n", v.name, st.steps,
+                st.proven, st.within, st.total_ms, st.max_ms, st.gaps.empty() ? 0.0 : 100 * median(st.gaps));
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
 void bench_large(const BenchArgs& args) {
   std::printf("# eisp bench --large\n\nCPU: %s, %u hardware threads.\n\n", cpu_name().c_str(),
               std::thread::hardware_concurrency());
@@ -328,6 +387,7 @@ void bench_large(const BenchArgs& args) {
                                             RuntimeCase::with_spare(20, 40), RuntimeCase::with_spare(20, 50)};
   for (const auto& c : hard) threads_row(c, args);
   std::printf("\n");
+  bench_settings(args);
 
   std::printf(
       "## Whole generated missions (`eisp generate ... --seed 1`), every core\n\n"
