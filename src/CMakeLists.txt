@@ -16,6 +16,7 @@ add_library(eisp
   planning/rewards.cpp
   planning/coverage.cpp
   planning/planner.cpp
+  planning/horizon.cpp
   planning/planners/brute_force_planner.cpp
   planning/planners/milp_planner.cpp
   planning/planners/bnb_planner.cpp

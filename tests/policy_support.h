@@ -21,7 +21,7 @@ inline nlohmann::json random_refinement(int D, std::mt19937& rng) {
     return level == 0 ? std::string(k == 0   ? "Fossil"
                                     : k == 1 ? "Biomarker"
                                              : "No_Sample")
-                      : "S" + std::to_string(level) + "_" + std::to_string(k);
+                      : std::string("S").append(std::to_string(level)).append("_").append(std::to_string(k));
   };
   nlohmann::json levels = nlohmann::json::object();
   const int width = 2;

@@ -13,7 +13,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 12> kOptions = {{
+const std::array<NumericOption, 13> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -29,6 +29,10 @@ const std::array<NumericOption, 12> kOptions = {{
      true},
     {"threads", "search threads of one planning step (bnb), 0 = every core", &PlannerOptions::threads, 0.0, true,
      1024.0, true, true},
+    {"horizon",
+     "bnb, brute: plan the next H moves exactly, then a fixed greedy completion to the goal (docs/design.md); 0 = "
+     "the full plan",
+     &PlannerOptions::horizon, 0.0, true, 1e9, true, true},
     {"reserve_services",
      "eisp-adaptive: the coverage plan leaves energy for this many of the cheapest services unspent (while there "
      "is that much to spare)",

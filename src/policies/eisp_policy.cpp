@@ -23,6 +23,7 @@ PlanRequest PlanningPolicy::request_from(ProductNode source, const std::vector<d
   r.time_limit_s = scenario.planner.time_limit_s;
   r.node_limit = static_cast<std::int64_t>(scenario.planner.node_limit);
   r.threads = static_cast<int>(scenario.planner.threads);
+  r.horizon = static_cast<int>(scenario.planner.horizon);
   // The rest of the previous step's plan is still a valid plan from here.
   if (!rest_of_plan_.empty() && rest_of_plan_.front() == source) r.warm_start = rest_of_plan_;
   return r;
@@ -59,6 +60,7 @@ nlohmann::json EispPolicy::options() const {
     j["service_energy"] = *o.service_energy;
   else
     j["geometric_p"] = o.geometric_p;
+  if (o.horizon > 0) j["horizon"] = static_cast<int>(o.horizon);  // docs/design.md, "Receding horizon"
   return j;
 }
 

@@ -40,6 +40,10 @@ struct PlanRequest {
   // Search threads (bnb); 0 = every core (std::thread::hardware_concurrency). The optimum and
   // the plan of a proven step do not depend on it.
   int threads = 0;
+  // Receding horizon (docs/design.md): > 0 plans only the first `horizon` moves exactly, each
+  // followed by the fixed completion of eisp/planning/horizon.h; `objective` is the exact J of the
+  // whole plan, `bound` and "optimal" are then of this horizon problem. 0 = the full plan.
+  int horizon = 0;
 };
 
 struct PlanResult {

@@ -20,6 +20,7 @@ struct PlannerOptions {
   double time_limit_s = 10;             // wall clock per planning step
   double node_limit = 1e12;             // search nodes per planning step (bnb)
   double threads = 1;                   // search threads (bnb), 0 = every core
+  double horizon = 0;                   // moves planned exactly before the fixed completion (0 = all)
   double reserve_services = 1;          // eisp-adaptive: cheapest services the plan's moves leave energy for
   std::string backend = "bnb";          // planner backend name
   std::string policy = "eisp";          // who decides (SPEC §7)

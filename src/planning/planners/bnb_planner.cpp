@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "eisp/planning/horizon.h"
 #include "eisp/planning/planners/bnb_bound.h"
 #include "eisp/rng.h"
 
@@ -296,15 +297,13 @@ struct Search {
       open_bound = std::max(open_bound, bound(v, slot, J));
       return;
     }
-    if (dag.is_goal(v)) {
-      if (J > best) record(J);
-      return;
-    }
+    if (dag.is_goal(v) || at_horizon()) return complete(v, slot, J);
     const CellId x = dag.cell(v);
     // States with little spare energy left have small subtrees: searching them again is cheaper
     // than a table look-up (a cache miss).
-    const bool use_seen =
-        s.seen.enabled() && dag.energy(v) - to_goal[x] >= kSeenMinSpare && dag.energy(v) <= BnbSeenTable::kMaxEnergy;
+    // (Not with a horizon: a state's subtree then depends on its depth too.)
+    const bool use_seen = t.horizon == 0 && s.seen.enabled() && dag.energy(v) - to_goal[x] >= kSeenMinSpare &&
+                          dag.energy(v) <= BnbSeenTable::kMaxEnergy;
     const std::uint64_t key = set_hash ^ t.cell_key[2 * static_cast<std::size_t>(x) + 1];
     if (use_seen && s.seen.finished(key, x, s.path_set.data(), dag.energy(v))) return;
     Child child[4];
@@ -372,10 +371,7 @@ struct Search {
   // plans, recorded at once).
   void split(ProductNode v, int slot, double J, int depth, std::vector<Item>& out) {
     ++nodes;
-    if (dag.is_goal(v)) {
-      if (J > best) record(J);
-      return;
-    }
+    if (dag.is_goal(v) || at_horizon()) return complete(v, slot, J);
     if (depth == 0) {
       out.push_back({{path.begin() + 1, path.end()}, slot, J, bound(v, slot, J)});
       return;
@@ -401,11 +397,11 @@ struct Search {
   }
 
   // A greedy dive from v (the last node of `path`): always the child of highest bound, down to a
-  // goal node; its plan is offered as incumbent and the state is restored. Its nodes count
-  // against the node limit; at the limit the dive is abandoned.
+  // goal node (or to the horizon, then the completion); its plan is offered as incumbent and the
+  // state is restored. Its nodes count against the node limit; at the limit it is abandoned.
   void dive(ProductNode v, int slot, double J) {
     const std::size_t depth = path.size();
-    while (!dag.is_goal(v) && count_node()) {
+    while (!dag.is_goal(v) && !at_horizon() && count_node()) {
       Child pick{kNoNode, 0, 0, kNegInf};
       for (ProductNode w : dag.successors(v)) {
         const CellId z = dag.cell(w);
@@ -419,11 +415,33 @@ struct Search {
       path.push_back(pick.node);
       v = pick.node, slot = pick.slot, J += pick.gain;
     }
-    if (!stopped && J > best) record(J);
+    if (!stopped) complete(v, slot, J);
     while (path.size() > depth) {
       undo(dag.cell(path.back()));
       path.pop_back();
     }
+  }
+  // With a horizon (docs/design.md, "Receding horizon"): whether `path` has its `horizon` moves.
+  bool at_horizon() const { return t.horizon > 0 && path.size() > static_cast<std::size_t>(t.horizon); }
+  // The plan of `path` (v its last node, J its coverage): at a goal node `path` itself, at the
+  // horizon `path` then the completion (horizon.h), offered on the exact coverage and the state
+  // restored. The completion's moves count as nodes; a stop abandons it, v's subtree left open.
+  void complete(ProductNode v, int slot, double J) {
+    const std::size_t depth = path.size();
+    const double J_at_v = J;
+    const ProductNode at = v;
+    while (!dag.is_goal(v) && count_node()) {
+      v = completion_step(dag, t.coverage, s.current, v);
+      J += apply(dag.cell(v));
+      path.push_back(v);
+    }
+    const bool done = dag.is_goal(v);
+    if (done && J > best) record(J);
+    while (path.size() > depth) {
+      undo(dag.cell(path.back()));
+      path.pop_back();
+    }
+    if (!done) open_bound = std::max(open_bound, bound(at, slot, J_at_v));
   }
 
   // Beam search from the root (applied, J0 its coverage): level by level, the `width` partial
@@ -559,6 +577,8 @@ struct Search {
     apply(dag.cell(plan.front()));
   }
   void offer(std::span<const ProductNode> plan, ProductNode source) {
+    std::vector<ProductNode> horizon;  // with a horizon, the plan's horizon plan is offered
+    if (t.horizon > 0 && valid_plan(dag, source, plan)) plan = horizon = horizon_plan(dag, t.coverage, plan, t.horizon);
     const double J = evaluate(plan, source);
     if (J > best) {
       best = J;
@@ -660,7 +680,9 @@ PlanResult untimely_result(const PlanRequest& request, const Coverage& coverage)
   PlanResult result;
   result.path = least_energy_path(*request.dag, request.source);
   result.status = PlanStatus::fallback;
-  const auto& warm = request.warm_start;
+  std::vector<ProductNode> warm(request.warm_start.begin(), request.warm_start.end());
+  if (request.horizon > 0 && valid_plan(*request.dag, request.source, warm))
+    warm = horizon_plan(*request.dag, coverage, warm, request.horizon);
   if (valid_plan(*request.dag, request.source, warm) &&
       coverage.objective(path_cells(*request.dag, warm)) > coverage.objective(path_cells(*request.dag, result.path))) {
     result.path.assign(warm.begin(), warm.end());
@@ -691,6 +713,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     return result;
   }
   prepare_seen(*request.grid, tables_);
+  tables_.horizon = request.horizon;
 
   Search search{dag, tables_, tables_.state, dag.energy_to_goal(), deadline, request.node_limit, {}, {}};
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
@@ -730,7 +753,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);
-    search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
+    if (tables_.horizon == 0)
+      search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
     if (search.stopped) search.open_bound = upper;
     ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
     search.passes(upper, [&] { parallel.pass(); });

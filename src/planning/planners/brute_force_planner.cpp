@@ -1,6 +1,10 @@
+// Exhaustive enumeration of the plans from the source (the reference backend, tiny instances):
+// every path to a goal node, or with a horizon every horizon plan (docs/design.md).
 #include "eisp/planning/planners/brute_force_planner.h"
 
 #include <chrono>
+
+#include "eisp/planning/horizon.h"
 
 namespace eisp {
 
@@ -11,7 +15,6 @@ struct Enumeration {
   const Coverage& coverage;
   std::chrono::steady_clock::time_point deadline;
   std::vector<ProductNode> path;
-  std::vector<CellId> cells;
   std::vector<ProductNode> best_path;
   double best = -1;
   std::int64_t nodes = 0;
@@ -23,18 +26,23 @@ struct Enumeration {
     if (++nodes > request.node_limit) return stop(PlanStatus::node_limit);
     if ((nodes & 1023) == 0 && std::chrono::steady_clock::now() > deadline) return stop(PlanStatus::time_limit);
     path.push_back(v);
-    cells.push_back(request.dag->cell(v));
     if (request.dag->is_goal(v)) {
-      const double J = coverage.objective(cells);
-      if (J > best) {
-        best = J;
-        best_path = path;
-      }
+      offer(path);
+    } else if (request.horizon > 0 && path.size() > static_cast<std::size_t>(request.horizon)) {
+      // At the horizon the plan is the path and its completion (which takes time: the clock).
+      if (std::chrono::steady_clock::now() > deadline) stop(PlanStatus::time_limit);
+      if (!stopped) offer(horizon_plan(*request.dag, coverage, path, request.horizon));
     } else {
       for (ProductNode w : request.dag->successors(v)) visit(w);
     }
     path.pop_back();
-    cells.pop_back();
+  }
+  void offer(const std::vector<ProductNode>& plan) {
+    const double J = coverage.objective(path_cells(*request.dag, plan));
+    if (J > best) {
+      best = J;
+      best_path = plan;
+    }
   }
   void stop(PlanStatus s) {
     stopped = true;
@@ -51,7 +59,6 @@ PlanResult BruteForcePlanner::solve(const PlanRequest& request) {
                 coverage,
                 start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(request.time_limit_s)),
-                {},
                 {},
                 {},
                 -1,

@@ -85,6 +85,7 @@ class BnbPlanner final : public Planner {
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
     int threads = 1;                      // threads of this step (the DP and the search)
+    int horizon = 0;                      // moves searched before the completion (0: all), PlanRequest
   };
 
  private:
