@@ -183,6 +183,7 @@ INSTANTIATE_TEST_SUITE_P(EveryBackend, Safety, testing::ValuesIn(cases()), case_
 struct LimitCase {
   std::string backend;
   int threads;
+  int horizon = 0;  // PlanRequest::horizon (docs/design.md, "Receding horizon")
 };
 
 class TimeLimitHolds : public testing::TestWithParam<LimitCase> {};
@@ -202,6 +203,7 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
       PlanRequest warm = mission.request(rewards);
       warm.time_limit_s = 0.2;
       warm.threads = GetParam().threads;
+      warm.horizon = GetParam().horizon;
       planner->solve(warm);
     }
     ASSERT_FALSE(mission.at_goal());
@@ -210,6 +212,7 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
     PlanRequest request = mission.request(rewards);
     request.time_limit_s = limit;
     request.threads = GetParam().threads;
+    request.horizon = GetParam().horizon;
     const PlanResult plan = planner->solve(request);
     test::expect_valid_plan(request, plan);
     EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5) << to_string(plan.status);
@@ -223,12 +226,16 @@ std::vector<LimitCase> limit_cases() {
   std::vector<LimitCase> out;
   for (const auto& name : planner_names())
     for (int threads : {1, 2}) out.push_back({name, threads});
+  // With a horizon (milp has none): a completion per leaf, and brute's enumeration of them.
+  for (const std::string name : {"bnb", "brute"})
+    for (int horizon : {8, 16}) out.push_back({name, 1 + horizon / 16, horizon});
   return out;
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryBackendAndThreadCount, TimeLimitHolds, testing::ValuesIn(limit_cases()),
                          [](const testing::TestParamInfo<LimitCase>& info) {
-                           return info.param.backend + "_" + std::to_string(info.param.threads) + "_threads";
+                           return info.param.backend + "_" + std::to_string(info.param.threads) + "_threads" +
+                                  (info.param.horizon ? "_horizon_" + std::to_string(info.param.horizon) : "");
                          });
 
 // Without any time to search, the brute-force backend falls back to a least-energy path.
