@@ -311,6 +311,59 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::fflush(stdout);
 }
 
+// The receding horizon (docs/design.md) against the full plan on the same states: the full plan
+// drives the first `steps` steps of the mission, and at each one a planner per H (kept across the
+// steps, as a mission keeps its planner) solves the same request with that horizon.
+double horizon_rows(const Scenario& huge, int steps) {
+  const std::vector<int> horizons = {4, 8, 12, 16};
+  BnbPlanner full;
+  std::vector<BnbPlanner> planners(horizons.size());
+  std::vector<StepStats> stats(horizons.size() + 1);
+  std::vector<int> fallback(horizons.size() + 1), better(horizons.size());
+  std::vector<std::vector<double>> ratio(horizons.size());
+  const auto count = [&](std::size_t k, const PlanResult& r) {
+    ++stats[k].steps;
+    stats[k].proven += r.proven_optimal();
+    stats[k].total_ms += r.solve_ms;
+    stats[k].max_ms = std::max(stats[k].max_ms, r.solve_ms);
+    fallback[k] += r.status == PlanStatus::fallback;
+  };
+  Mission mission(huge);
+  for (int step = 0; step < steps; ++step) {
+    mission.arrive();
+    if (mission.at_goal()) break;
+    const auto rewards = mission.rewards();
+    PlanRequest request = mission.request(rewards);
+    request.time_limit_s = 0.5;
+    request.threads = 0;
+    const PlanResult r = full.solve(request);
+    count(0, r);
+    for (std::size_t k = 0; k < horizons.size(); ++k) {
+      request.horizon = horizons[k];
+      const PlanResult h = planners[k].solve(request);
+      count(k + 1, h);
+      ratio[k].push_back(r.objective > 0 ? h.objective / r.objective : 1);
+      better[k] += h.objective > r.objective + 1e-9;
+    }
+    mission.advance(r);
+  }
+  std::printf(
+      "\n## Receding horizon: 200x200 E=800 6 targets, the full plan's first %d steps, 0.5 s per step, every "
+      "core\n\n| H | proven | fallback | total ms | slowest step ms | median J / J full | J > J full |\n"
+      "|---|---|---|---|---|---|---|\n",
+      steps);
+  double worst = 0;
+  for (std::size_t k = 0; k <= horizons.size(); ++k) {
+    const StepStats& st = stats[k];
+    std::printf("| %s | %d/%d | %d | %.0f | %.1f | %s | %s |\n",
+                k ? std::to_string(horizons[k - 1]).c_str() : "0 (full)", st.proven, st.steps, fallback[k], st.total_ms,
+                st.max_ms, k ? std::to_string(median(ratio[k - 1])).c_str() : "1",
+                k ? std::to_string(better[k - 1]).c_str() : "-");
+    worst = std::max(worst, st.max_ms);
+  }
+  return worst;
+}
+
 void bench_large(const BenchArgs& args) {
   std::printf("# eisp bench --large\n\nCPU: %s, %u hardware threads.\n\n", cpu_name().c_str(),
               std::thread::hardware_concurrency());
@@ -346,7 +399,7 @@ void bench_large(const BenchArgs& args) {
     print_mission("32x32 E=128 8 targets", "bnb", 1,
                   mission_steps(generate_scenario({32, 32, 128, 8}, 1), "bnb", 1, 0, 0));
   }
-  const double worst = std::max(h.max_ms, hm.max_ms);
+  const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
 }
