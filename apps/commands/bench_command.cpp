@@ -355,10 +355,9 @@ double horizon_rows(const Scenario& huge, int steps) {
   double worst = 0;
   for (std::size_t k = 0; k <= horizons.size(); ++k) {
     const StepStats& st = stats[k];
-    std::printf("| %s | %d/%d | %d | %.0f | %.1f | %s | %s |\n",
+    std::printf("| %s | %d/%d | %d | %.0f | %.1f | %.3f | %s |\n",
                 k ? std::to_string(horizons[k - 1]).c_str() : "0 (full)", st.proven, st.steps, fallback[k], st.total_ms,
-                st.max_ms, k ? std::to_string(median(ratio[k - 1])).c_str() : "1",
-                k ? std::to_string(better[k - 1]).c_str() : "-");
+                st.max_ms, k ? median(ratio[k - 1]) : 1.0, k ? std::to_string(better[k - 1]).c_str() : "-");
     worst = std::max(worst, st.max_ms);
   }
   return worst;
