@@ -301,7 +301,7 @@ struct Search {
     const CellId x = dag.cell(v);
     // States with little spare energy left have small subtrees: searching them again is cheaper
     // than a table look-up (a cache miss).
-    // (Not with a horizon: a state's subtree then depends on its depth too.)
+    // (Not with a horizon: a state's subtree then depends on its depth and exact energy too.)
     const bool use_seen = t.horizon == 0 && s.seen.enabled() && dag.energy(v) - to_goal[x] >= kSeenMinSpare &&
                           dag.energy(v) <= BnbSeenTable::kMaxEnergy;
     const std::uint64_t key = set_hash ^ t.cell_key[2 * static_cast<std::size_t>(x) + 1];
