@@ -95,7 +95,7 @@ TEST(EispPolicy, MissionsAreThoseOfThePreviousImplementation) {
     EXPECT_EQ(json(serviced), m["serviced"]);
     EXPECT_DOUBLE_EQ(trace.result.service_reward, m["service_reward"].get<double>());
   }
-  EXPECT_GE(whole, 15);
+  EXPECT_GE(whole, 14);  // 3 of 17 take another plan of the same J at one step (docs/policies.md)
 }
 
 // A policy that asks for what the rules forbid: the world throws, it does not correct.

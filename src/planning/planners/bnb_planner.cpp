@@ -34,6 +34,8 @@ constexpr double kAspirationMinGap = 2e-3;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 // Plans within this (relative) of the proven optimum are ties, broken by the search's order.
 constexpr double kTieTolerance = 3e-9;
+// Children whose bounds are this near (relative) are visited in the order of the DAG's successors.
+constexpr double kOrderTolerance = 1e-11;
 // Subtrees per thread of a parallel pass (more: finer balance, fewer shared table entries).
 constexpr std::size_t kItemsPerThread = 64;
 
@@ -49,14 +51,16 @@ void prepare_seen(const Grid& grid, BnbPlanner::Tables& t) {
   s.visits.assign(static_cast<std::size_t>(grid.size()), 0);
 }
 
-// What the threads of a parallel pass share: the incumbent, the node count and the stop.
+// What the threads of a parallel pass share: the incumbent, the node count and the stop. The
+// incumbent and the stop, read at every node, sit on other cache lines than the node count,
+// which every thread adds to every 64 nodes.
 struct Shared {
-  std::atomic<double> best{kNegInf};
-  std::mutex mutex;  // guards best_path (and best's updates)
-  std::vector<ProductNode> best_path;
-  std::atomic<std::int64_t> nodes{0};
+  alignas(64) std::atomic<double> best{kNegInf};
   std::atomic<bool> stop{false};
   std::atomic<PlanStatus> status{PlanStatus::optimal};
+  alignas(64) std::atomic<std::int64_t> nodes{0};
+  alignas(64) std::mutex mutex;  // guards best_path (and best's updates)
+  std::vector<ProductNode> best_path;
   void offer(double J, const std::vector<ProductNode>& path) {
     const std::lock_guard lock(mutex);
     if (J <= best.load(std::memory_order_relaxed)) return;
@@ -75,7 +79,7 @@ struct Item {
 
 // The DFS. Coverage is exact: count[c][d] path cells at distance d of c, nearest[c] the least
 // such d; a move adds its terms and returns the increase of J, undo removes them again.
-struct Search {
+struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   const ProductDag& dag;
   const BnbPlanner::Tables& t;
   BnbPlanner::SearchState& s;
@@ -360,7 +364,10 @@ struct Search {
       const double gain = gain_of(z, ordinary, nu_taken);
       Child c{w, m, gain, bound_after(w, m, J + gain, ordinary, nu_taken)};
       int i = n++;
-      for (; i > 0 && child[i - 1].bound < c.bound; --i) child[i] = child[i - 1];
+      // Bounds within kOrderTolerance are ties, left in the successors' order: their last bits
+      // carry the rounding of the running sums, which depends on the path the search took.
+      const double above = c.bound - kOrderTolerance * std::max(1.0, std::abs(c.bound));
+      for (; i > 0 && child[i - 1].bound < above; --i) child[i] = child[i - 1];
       child[i] = c;
     }
     return n;
@@ -368,18 +375,20 @@ struct Search {
 
   // The subtrees of a parallel pass: the nodes `depth` moves below v (the last node of `path`)
   // that may improve, in the order the search would visit them (goal nodes met on the way are
-  // plans, recorded at once).
-  void split(ProductNode v, int slot, double J, int depth, std::vector<Item>& out) {
+  // plans, recorded at once, or with `plans_as_items` subtrees of their own, in their place).
+  void split(ProductNode v, int slot, double J, int depth, std::vector<Item>& out, bool plans_as_items = false) {
     ++nodes;
-    if (dag.is_goal(v) || at_horizon()) return complete(v, slot, J);
-    if (depth == 0) {
+    const bool plan = dag.is_goal(v) || at_horizon();
+    if (plan && (!plans_as_items || path.size() == 1)) return complete(v, slot, J);  // (a root plan: no subtree)
+    if (depth == 0 || plan) {
       out.push_back({{path.begin() + 1, path.end()}, slot, J, bound(v, slot, J)});
       return;
     }
     Child child[4];
     const int n = children(v, slot, J, child);
     for (int i = 0; i < n && improves(child[i].bound); ++i)
-      descend(child[i], [&] { split(child[i].node, child[i].slot, J + child[i].gain, depth - 1, out); });
+      descend(child[i],
+              [&] { split(child[i].node, child[i].slot, J + child[i].gain, depth - 1, out, plans_as_items); });
   }
   // Searches one subtree of a parallel pass (the root applied).
   void search_item(const Item& item) {
@@ -544,21 +553,16 @@ struct Search {
   // After a proof that no plan beats `best`: the plan returned is the first one within
   // kTieTolerance of it in the search's own order (fixed by the tables, not by the threads
   // that made the proof), so that a proven step's plan does not depend on the thread count.
-  // If the limits stop it first, the proof's plan stays.
-  // The running sums are counted afresh first: the passes' apply/undo left rounding in them that
-  // depends on which thread searched which subtree, and the order of children of equal bound
-  // follows the last bits of their bounds.
-  void pick(ProductNode source, double J0, std::span<const double> rewards) {
+  // `first_plan` (ParallelPasses::first_plan) finds it from the floor set here, or returns false
+  // when the limits stop it first: the proof's plan then stays. The running sums are counted
+  // afresh first (the passes' apply/undo left rounding in them).
+  template <class FirstPlan>
+  void pick(std::span<const double> rewards, FirstPlan&& first_plan) {
     recount(rewards);
     const double proven = best;
     std::vector<ProductNode> proof_plan = best_path;
     best = floor = proven - kTieTolerance * std::max(1.0, std::abs(proven));
-    stop_at_first = true;
-    s.seen.next_generation();
-    visit(source, kNoSlot, J0);
-    s.seen.next_generation();
-    stop_at_first = false;
-    if (status != PlanStatus::optimal || best <= floor) {
+    if (!first_plan()) {
       best = proven;
       best_path = std::move(proof_plan);
     }
@@ -613,14 +617,75 @@ class ParallelPasses {
       others_.push_back(std::move(w));
     }
   }
-  void pass() {
+  // The subtrees of a pass, deepened until there are enough of them.
+  void split_items(bool plans_as_items) {
     std::size_t previous = 0;
-    for (int depth = 1; depth <= kMaxDepth; ++depth) {  // deepen until there are enough subtrees
+    for (int depth = 1; depth <= kMaxDepth; ++depth) {
       items_.clear();
-      main_.split(source_, kNoSlot, J0_, depth, items_);
+      main_.split(source_, kNoSlot, J0_, depth, items_, plans_as_items);
       if (items_.size() >= kItemsPerThread * (others_.size() + 1) || (depth > 1 && items_.size() <= previous)) break;
       previous = items_.size();
     }
+  }
+  // The first plan above main's floor in the search's order (Search::pick), on every thread:
+  // the subtrees in their order, each searched alone until its first plan; the first subtree
+  // that holds one gives it. A finished state of a thread's table holds no such plan, so the
+  // tables change nothing, and the plan is the one a single thread finds. False when a limit
+  // stopped a subtree.
+  bool first_plan() {
+    split_items(true);
+    std::atomic<std::size_t> next = 0, found = items_.size();
+    std::atomic<bool> limit = false;
+    std::mutex mutex;
+    std::vector<ProductNode> plan;
+    double plan_J = kNegInf;
+    const std::int64_t base = main_.nodes;
+    std::atomic<std::int64_t> nodes = 0;
+    const auto work = [&](Search& w) {
+      w.floor = main_.floor;
+      w.stop_at_first = true;
+      w.nodes = 0;
+      w.node_limit = main_.node_limit - base;
+      w.s.seen.next_generation();
+      for (std::size_t k; !limit && (k = next++) < found.load();) {
+        w.best = w.floor;
+        w.stopped = false;
+        w.status = PlanStatus::optimal;
+        if (w.improves(items_[k].bound)) w.search_item(items_[k]);
+        if (w.status != PlanStatus::optimal) {
+          limit = true;
+        } else if (w.stopped) {
+          const std::lock_guard lock(mutex);
+          if (k < found) {
+            found = k;
+            plan = w.best_path;
+            plan_J = w.best;
+          }
+        }
+      }
+      w.s.seen.next_generation();
+      w.stop_at_first = w.stopped = false;
+      nodes += w.nodes;
+    };
+    const std::int64_t main_limit = main_.node_limit;
+    {
+      std::vector<std::jthread> pool;
+      for (Search& w : others_) pool.emplace_back([&] { work(w); });
+      work(main_);
+    }
+    main_.node_limit = main_limit;
+    std::int64_t most = main_.nodes;
+    for (const Search& w : others_) most = std::max(most, w.nodes);
+    longest += most;
+    parallel += nodes.load();
+    main_.nodes = base + nodes.load();
+    if (limit || found == items_.size()) return false;
+    main_.best = plan_J;
+    main_.best_path = std::move(plan);
+    return true;
+  }
+  void pass() {
+    split_items(false);
     Shared shared;
     shared.best = main_.best;
     shared.best_path = main_.best_path;
@@ -783,7 +848,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       parallel_nodes += parallel.parallel;
       longest_nodes += parallel.longest;
     };
-    const bool widen = settings_.widening_beams && !search.stopped;
+    const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
       widening_beams(search, request.source, J0, start + (deadline - start) * 3 / 4,
@@ -794,7 +859,14 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
         run_passes(deadline);
       }
     }
-    if (!search.stopped) search.pick(request.source, J0, request.rewards);
+    if (!search.stopped)
+      search.pick(request.rewards, [&] {
+        ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+        const bool found = parallel.first_plan();
+        parallel_nodes += parallel.parallel;
+        longest_nodes += parallel.longest;
+        return found;
+      });
     critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
   }
   search.undo(dag.cell(request.source));
