@@ -149,21 +149,12 @@ TEST(HorizonPlan, CompletionIsTheGreedyWalk) {
   EXPECT_EQ(horizon_plan(dag, coverage, home, 3), home);
 }
 
-std::string error_of(nlohmann::json doc) {
-  try {
-    scenario_from_json(doc);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(HorizonOption, BadValuesNameTheKey) {
   nlohmann::json doc = scenario_to_json(test::mars());
   doc["planner"]["horizon"] = -1;
-  EXPECT_EQ(error_of(doc), "planner.horizon: -1 is outside [0, 1000000000]");
+  EXPECT_EQ(test::scenario_error(doc), "planner.horizon: -1 is outside [0, 1000000000]");
   doc["planner"]["horizon"] = 2.5;
-  EXPECT_EQ(error_of(doc), "planner.horizon: must be a whole number, got 2.5");
+  EXPECT_EQ(test::scenario_error(doc), "planner.horizon: must be a whole number, got 2.5");
   doc["planner"]["horizon"] = 8;
   const Scenario s = scenario_from_json(doc);
   EXPECT_EQ(s.planner.horizon, 8);

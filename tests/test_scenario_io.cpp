@@ -17,15 +17,6 @@ json mars_json() {
   return scenario_to_json(test::mars());
 }
 
-std::string error_of(const json& doc) {
-  try {
-    scenario_from_json(doc);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(ScenarioIo, ReadsMars) {
   const Scenario s = test::mars();
   EXPECT_EQ(s.grid.rows(), 8);
@@ -60,31 +51,32 @@ TEST(ScenarioIo, DefaultsWhenOptionalPartsAreMissing) {
 TEST(ScenarioIo, ErrorsNameTheField) {
   json doc = mars_json();
   doc["grid"]["colour"] = 1;
-  EXPECT_EQ(error_of(doc), "grid.colour: unknown key (allowed here: rows, cols, blocked, cost)");
+  EXPECT_EQ(test::scenario_error(doc), "grid.colour: unknown key (allowed here: rows, cols, blocked, cost)");
   doc = mars_json();
   doc["grid"]["rows"] = "eight";
-  EXPECT_EQ(error_of(doc), "grid.rows: expected an integer, got a string");
+  EXPECT_EQ(test::scenario_error(doc), "grid.rows: expected an integer, got a string");
   doc = mars_json();
   doc["refinement"]["levels"]["1"]["Sedimentary"]["Fossil"] = 0.5;
-  EXPECT_EQ(error_of(doc), "refinement.levels.1.Sedimentary: probabilities sum to 0.9, expected 1");
+  EXPECT_EQ(test::scenario_error(doc), "refinement.levels.1.Sedimentary: probabilities sum to 0.9, expected 1");
   doc = mars_json();
   doc["start"] = {9, 0};
-  EXPECT_EQ(error_of(doc), "start: [9, 0] is outside the 8x8 grid");
+  EXPECT_EQ(test::scenario_error(doc), "start: [9, 0] is outside the 8x8 grid");
   doc = mars_json();
   doc["energy"] = 12;
-  EXPECT_EQ(error_of(doc), "energy: 12 is below the least energy to the goal, 13");
+  EXPECT_EQ(test::scenario_error(doc), "energy: 12 is below the least energy to the goal, 13");
   doc = mars_json();
   doc["planner"]["lambda"] = 1.5;
-  EXPECT_EQ(error_of(doc), "planner.lambda: 1.5 is outside (0, 1)");
+  EXPECT_EQ(test::scenario_error(doc), "planner.lambda: 1.5 is outside (0, 1)");
   doc = mars_json();
   doc["environment"]["cells"][0]["symbol"] = "Rock";
-  EXPECT_EQ(error_of(doc), "environment.cells.0.symbol: \"Rock\" is not a level-0 symbol");
+  EXPECT_EQ(test::scenario_error(doc), "environment.cells.0.symbol: \"Rock\" is not a level-0 symbol");
   doc = mars_json();
   doc["environment"]["cells"][1] = {{"cell", {4, 4}}, {"chain", {"Rock", "Organic_Soil", "No_Sample"}}};
-  EXPECT_EQ(error_of(doc), "environment.cells.1.chain.1: \"Organic_Soil\" is not a level-1 child of \"Rock\"");
+  EXPECT_EQ(test::scenario_error(doc),
+            "environment.cells.1.chain.1: \"Organic_Soil\" is not a level-1 child of \"Rock\"");
   doc = mars_json();
   doc.erase("targets");
-  EXPECT_EQ(error_of(doc), "targets: is missing");
+  EXPECT_EQ(test::scenario_error(doc), "targets: is missing");
 }
 
 TEST(TraceIo, FollowsSpecFieldByField) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "eisp/input_error.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/model/grid.h"
 #include "eisp/model/scenario.h"
@@ -18,6 +19,16 @@
 #include "eisp/planning/product_dag.h"
 
 namespace eisp::test {
+
+// The message of the InputError that reading `doc` as a scenario throws, or "no error".
+inline std::string scenario_error(const nlohmann::json& doc) {
+  try {
+    scenario_from_json(doc);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
 
 inline Scenario mars() {
   return read_scenario(std::string(EISP_SCENARIOS) + "/mars.json");

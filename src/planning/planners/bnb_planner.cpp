@@ -667,18 +667,7 @@ class ParallelPasses {
       w.stop_at_first = w.stopped = false;
       nodes += w.nodes;
     };
-    const std::int64_t main_limit = main_.node_limit;
-    {
-      std::vector<std::jthread> pool;
-      for (Search& w : others_) pool.emplace_back([&] { work(w); });
-      work(main_);
-    }
-    main_.node_limit = main_limit;
-    std::int64_t most = main_.nodes;
-    for (const Search& w : others_) most = std::max(most, w.nodes);
-    longest += most;
-    parallel += nodes.load();
-    main_.nodes = base + nodes.load();
+    run(work, base, nodes);
     if (limit || found == items_.size()) return false;
     main_.best = plan_J;
     main_.best_path = std::move(plan);
@@ -709,18 +698,7 @@ class ParallelPasses {
       w.s.seen.next_generation();
       w.shared = nullptr;
     };
-    const std::int64_t main_limit = main_.node_limit;
-    {
-      std::vector<std::jthread> pool;
-      for (Search& w : others_) pool.emplace_back([&] { work(w); });
-      work(main_);
-    }
-    main_.node_limit = main_limit;
-    std::int64_t most = main_.nodes;  // the calling thread's nodes of this pass
-    for (const Search& w : others_) most = std::max(most, w.nodes);
-    longest += most;
-    parallel += shared.nodes.load();
-    main_.nodes = base + shared.nodes.load();
+    run(work, base, shared.nodes);
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
     for (const Search& w : others_) main_.open_bound = std::max(main_.open_bound, w.open_bound);
@@ -735,6 +713,25 @@ class ParallelPasses {
 
  private:
   static constexpr int kMaxDepth = 24;
+
+  // Runs work(w) on the calling thread for main and on one thread for each other search, then
+  // counts their nodes (`explored` in all, main's count at the start `base`) into main and the
+  // totals; main's node limit, which work may change, is restored.
+  template <class Work>
+  void run(const Work& work, std::int64_t base, const std::atomic<std::int64_t>& explored) {
+    const std::int64_t main_limit = main_.node_limit;
+    {
+      std::vector<std::jthread> pool;
+      for (Search& w : others_) pool.emplace_back([&] { work(w); });
+      work(main_);
+    }
+    main_.node_limit = main_limit;
+    std::int64_t most = main_.nodes;  // the calling thread's nodes of this run
+    for (const Search& w : others_) most = std::max(most, w.nodes);
+    longest += most;
+    parallel += explored.load();
+    main_.nodes = base + explored.load();
+  }
 
   Search& main_;
   ProductNode source_;
