@@ -30,7 +30,9 @@ struct Variant {
   const char* name;
   BnbPlanner::Settings settings;
 };
-const Variant kVariants[] = {{"default", {}}, {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}}};
+const Variant kVariants[] = {{"default", {}},
+                             {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}},
+                             {"lagrangian, memory 2", {.warmup_nodes = 0, .warmup_per_edge = 0, .credit_memory = 2}}};
 
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
@@ -232,7 +234,9 @@ TEST(BnbBound, CreditsOfAStraightCorridorAddUpToItsCoverage) {
   EXPECT_NEAR(r.bound, 6.0, 1e-12);
 }
 
-TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
+// Random multipliers and random plans of the DAG: the credits of every plan (at memory 2, and
+// at memory 4 after lengthen_memory) plus the unreached levels' shares bound its coverage.
+void expect_any_multipliers_bound_every_plan(bool long_memory) {
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> unit(0, 1);
   int walks = 0;
@@ -245,10 +249,14 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
     for (double& nu : t.nu) nu = 0;
     for (std::size_t k = 0; k < t.nu.size(); ++k) t.nu[k] = (i % 3 == 0 ? 0.0 : unit(rng)) * t.delta[k];
     bnb_bound::rebuild(request, t);
+    if (long_memory) {
+      ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+    }
+    ASSERT_EQ(t.slots, long_memory ? 85 : 5);
     const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
     const CellId root = b.dag.cell(b.dag.source());
     const double J0 = coverage.objective(std::vector<CellId>{root});
-    const double to_go = t.to_go[static_cast<std::size_t>(b.dag.source()) * bnb_bound::kSlots + bnb_bound::kNoSlot];
+    const double to_go = t.to_go[static_cast<std::size_t>(b.dag.source()) * t.slots + bnb_bound::kNoSlot];
     const double shares = bnb_bound::root_bound(request, t) - to_go;
     EXPECT_GE(shares, -1e-12);
     for (int w = 0; w < 50; ++w) {  // random plans of the DAG
@@ -261,8 +269,8 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
         ASSERT_FALSE(succ.empty());
         const ProductNode next = succ[std::uniform_int_distribution<std::size_t>(0, succ.size() - 1)(rng)];
         const int m = bnb_bound::move_direction(b.dag.cell(v), b.dag.cell(next), b.t.grid.cols());
-        credits += t.move_gain[(static_cast<std::size_t>(b.dag.cell(next)) * 4 + m) * bnb_bound::kSlots + slot];
-        v = next, slot = m;
+        credits += t.move_gain[(static_cast<std::size_t>(b.dag.cell(next)) * 4 + m) * t.slots + slot];
+        v = next, slot = bnb_bound::next_slot(t.slots, m, slot);
         cells.push_back(b.dag.cell(v));
       }
       EXPECT_LE(coverage.objective(cells), J0 + shares + credits + 1e-9);
@@ -271,6 +279,79 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
     }
   }
   EXPECT_EQ(walks, 3000);
+}
+
+TEST(BnbBound, AnyMultipliersBoundEveryPlan) { expect_any_multipliers_bound_every_plan(false); }
+TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) { expect_any_multipliers_bound_every_plan(true); }
+
+TEST(BnbBound, SlotsOfAMemoryOfFourNameTheLastThreeMoves) {
+  // From the root: S (2), S, E (1): the slot holds E + 4 S + 16 S = 41 after the 21 slots of
+  // fewer moves; a fourth move N (0) drops the oldest S: N + 4 E + 16 S = 36.
+  int slot = bnb_bound::kNoSlot;
+  for (const int m : {2, 2, 1}) slot = bnb_bound::next_slot(85, m, slot);
+  EXPECT_EQ(slot, 21 + 41);
+  EXPECT_EQ(bnb_bound::slot_moves(slot), 3);
+  EXPECT_EQ(bnb_bound::next_slot(85, 0, slot), 21 + 36);
+  EXPECT_EQ(bnb_bound::next_slot(85, 3, bnb_bound::kNoSlot), 3);
+  EXPECT_EQ(bnb_bound::next_slot(85, 3, 1), 5 + (3 + 4 * 1));  // W after E, after the 5 slots of fewer moves
+  EXPECT_EQ(bnb_bound::next_slot(5, 3, 1), 3);                 // memory 2: the last move only
+}
+
+TEST(BnbBound, AMemoryOfFourCreditsNoLevelThePathHadFourMovesBefore) {
+  // 5x5, D = 3. The path r (1,1) -S-> q (2,1) -S-> p (3,1) -E-> y (3,2) -N-> z (2,2). Seen from
+  // z, cell (0,3) is at distance 3, as it was from r: memory 2 (y at 4, p at 5) credits its
+  // level 3, memory 4 does not. Cell (2,3) is at 1 from z and at 2, 3, 2, 3 from y, p, q, r:
+  // both credit its level 1.
+  test::TinyInstance inst;
+  inst.grid = Grid(5, 5);
+  inst.start = inst.grid.id(1, 1);
+  inst.goal = inst.grid.id(4, 4);
+  inst.energy = 20;
+  inst.D = 3;
+  inst.rewards.assign(25, 1.0);
+  const Built b{inst, ProductDag::build(inst.grid, inst.start, inst.goal, inst.energy)};
+  const PlanRequest request = b.request(b.dag.source());
+  BnbPlanner::Tables t;
+  bnb_bound::build(request, t);
+  ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+  const auto credited = [&](int memory, int slot, CellId c, int d) {
+    const auto& lists = t.credit_lists[memory == 2 ? 0 : 1];
+    const std::size_t move = (static_cast<std::size_t>(inst.grid.id(2, 2)) * 4 + 0) * (memory == 2 ? 5 : 85) + slot;
+    const auto level = static_cast<std::int32_t>(c * (inst.D + 1) + d);
+    return std::count(lists.level.begin() + lists.first[move], lists.level.begin() + lists.first[move + 1], level);
+  };
+  const int slot4 = 21 + (1 + 4 * 2 + 16 * 2);  // into y: E, into p: S, into q: S
+  EXPECT_EQ(credited(2, 1, inst.grid.id(0, 3), 3), 1);
+  EXPECT_EQ(credited(4, slot4, inst.grid.id(0, 3), 3), 0);
+  EXPECT_EQ(credited(2, 1, inst.grid.id(2, 3), 1), 1);
+  EXPECT_EQ(credited(4, slot4, inst.grid.id(2, 3), 1), 1);
+  EXPECT_EQ(credited(2, 1, inst.grid.id(2, 1), 1), 0);  // q: at 1 from z, at 1 from p already
+}
+
+TEST(BnbBound, AMemoryOfFourBoundsNoHigherAndStaysAboveTheOptimum) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> unit(0, 1);
+  BruteForcePlanner brute;
+  int lower = 0;
+  for (int i = 0; i < 60; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 3 + i % 3, 4, 10);
+    const PlanRequest request = b.request(b.dag.source());
+    BnbPlanner::Tables t;
+    bnb_bound::build(request, t);
+    for (std::size_t k = 0; k < t.nu.size(); ++k)
+      if (t.nu[k] < t.delta[k]) t.nu[k] = (i % 2 == 0 ? 0.0 : unit(rng)) * t.delta[k];
+    bnb_bound::rebuild(request, t);
+    const double two = bnb_bound::root_bound(request, t);
+    ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+    const double four = bnb_bound::root_bound(request, t);
+    const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
+    const double J0 = coverage.objective(std::vector<CellId>{b.dag.cell(b.dag.source())});
+    EXPECT_LE(four, two + 1e-12);
+    EXPECT_GE(J0 + four, brute.solve(request).objective - 1e-9);
+    if (four < two - 1e-9) ++lower;
+  }
+  EXPECT_GT(lower, 5);  // the longer memory does tighten the bound
 }
 
 TEST(BnbBound, TighteningLowersTheRootBoundAndKeepsItAboveTheOptimum) {

@@ -313,11 +313,35 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::fflush(stdout);
 }
 
-BnbPlanner::Settings bnb_settings(bool widening_beams, bool warm_multipliers) {
+BnbPlanner::Settings bnb_settings(bool widening_beams, bool warm_multipliers, int credit_memory = 4) {
   BnbPlanner::Settings settings;
   settings.widening_beams = widening_beams;
   settings.warm_multipliers = warm_multipliers;
+  settings.credit_memory = credit_memory;
   return settings;
+}
+
+// A first step solved by bnb with `settings` on one thread.
+template <class Step>
+PlanResult one_thread(const Step& step, const BnbPlanner::Settings& settings, double limit) {
+  BnbPlanner bnb(settings);
+  PlanRequest request = step->request(limit);
+  request.threads = 1;
+  return bnb.solve(request);
+}
+
+// One hard first step on one thread, with credits of memory 4 (the default) and 2, in the same run.
+void memory_row(const RuntimeCase& c, double limit) {
+  const auto step = first_step(c);
+  std::printf("| %s | %d |", c.label().c_str(), c.spare());
+  PlanResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    r[k] = one_thread(step, bnb_settings(true, false, k == 0 ? 4 : 2), limit);
+    std::printf(" %.1f | %lld | %.3f%% | %s |", r[k].solve_ms, static_cast<long long>(r[k].nodes_explored),
+                100 * (r[k].bound - r[k].objective) / r[k].bound, std::string(to_string(r[k].status)).c_str());
+  }
+  std::printf(" %.2f |\n", r[1].solve_ms / std::max(r[0].solve_ms, 1e-3));
+  std::fflush(stdout);
 }
 
 // One hard first step on one thread, with the widening beams and without, in the same run.
@@ -325,15 +349,20 @@ void incumbent_row(const RuntimeCase& c, double limit) {
   const auto step = first_step(c);
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
   for (const bool widen : {true, false}) {
-    BnbPlanner bnb(bnb_settings(widen, false));
-    PlanRequest request = step->request(limit);
-    request.threads = 1;
-    const PlanResult r = bnb.solve(request);
+    const PlanResult r = one_thread(step, bnb_settings(widen, false), limit);
     std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * (r.bound - r.objective) / r.bound,
                 std::string(to_string(r.status)).c_str());
   }
   std::printf("\n");
   std::fflush(stdout);
+}
+
+// The first steps of the grids n x n with these spare energies (--quick: 10x10 spare 20 only).
+std::vector<RuntimeCase> spare_cases(bool quick, std::initializer_list<std::pair<int, int>> cases) {
+  if (quick) return {RuntimeCase::with_spare(10, 20)};
+  std::vector<RuntimeCase> out;
+  for (const auto& [n, spare] : cases) out.push_back(RuntimeCase::with_spare(n, spare));
+  return out;
 }
 
 // The incumbent and relaxation settings of bnb, each against the default in the same run.
@@ -342,11 +371,13 @@ void bench_settings(const BenchArgs& args) {
       "## Incumbents: hard first steps on one thread, widening beams on (default) and off (limit 1 s)\n\n"
       "| grid | spare | J on | bound on | gap on | status on | J off | bound off | gap off | status off |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n");
-  const std::vector<RuntimeCase> hard =
-      args.quick ? std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 20)}
-                 : std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 28), RuntimeCase::with_spare(10, 30),
-                                            RuntimeCase::with_spare(20, 40), RuntimeCase::with_spare(20, 50)};
-  for (const auto& c : hard) incumbent_row(c, 1.0);
+  for (const auto& c : spare_cases(args.quick, {{10, 28}, {10, 30}, {20, 40}, {20, 50}})) incumbent_row(c, 1.0);
+  std::printf(
+      "\n## Relaxation: hard first steps on one thread, credits of memory 4 (default) and 2 (limit 10 s)\n\n"
+      "| grid | spare | ms 4 | nodes 4 | gap 4 | status 4 | ms 2 | nodes 2 | gap 2 | status 2 | ms 2 / ms 4 |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& c : spare_cases(args.quick, {{10, 24}, {10, 26}, {10, 28}, {20, 36}, {20, 40}, {20, 44}}))
+    memory_row(c, 10.0);
   if (args.quick) {
     std::printf("\n");
     return;
@@ -359,9 +390,13 @@ void bench_settings(const BenchArgs& args) {
   const struct {
     const char* name;
     bool widen, warm;
-  } variants[] = {{"default", true, false}, {"no widening beams", false, false}, {"warm multipliers", true, true}};
+    int memory;
+  } variants[] = {{"default", true, false, 4},
+                  {"no widening beams", false, false, 4},
+                  {"warm multipliers", true, true, 4},
+                  {"credit memory 2", true, false, 2}};
   for (const auto& v : variants) {
-    BnbPlanner bnb(bnb_settings(v.widen, v.warm));
+    BnbPlanner bnb(bnb_settings(v.widen, v.warm, v.memory));
     const StepStats st = mission_steps(s24, bnb, 10, 1, 0);
     std::printf("| 24x24 E=96 6 targets | %s | 10 | %d | %d | %d | %.0f | %.1f | %.4f%% |\n", v.name, st.steps,
                 st.proven, st.within, st.total_ms, st.max_ms, st.gaps.empty() ? 0.0 : 100 * median(st.gaps));
@@ -433,11 +468,7 @@ void bench_large(const BenchArgs& args) {
       "| speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan "
       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       args.bnb_time_limit);
-  const std::vector<RuntimeCase> hard =
-      args.quick ? std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 20)}
-                 : std::vector<RuntimeCase>{RuntimeCase::with_spare(10, 26), RuntimeCase::with_spare(10, 30),
-                                            RuntimeCase::with_spare(20, 40), RuntimeCase::with_spare(20, 50)};
-  for (const auto& c : hard) threads_row(c, args);
+  for (const auto& c : spare_cases(args.quick, {{10, 26}, {10, 30}, {20, 40}, {20, 50}})) threads_row(c, args);
   std::printf("\n");
   bench_settings(args);
 

@@ -122,37 +122,54 @@ bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_p
 // (distances change by one per move and weights fall with distance): the move *credits* level
 // d of c. Every level a path reaches (its least distance to c, and the levels between it and
 // its first view) is credited at least once, at the move that first reaches it, so the credits
-// bound J; loops credit a level again.
+// bound J; loops credit a level again. With a longer memory (the slot names the moves into y, p,
+// q, ...), a credit needs every remembered cell farther than d from c: the same argument. A
+// memory of 3 credits as 2 does (q is a neighbour of p, at d + 1 or d + 3); 4 and more do not
+// credit a path that comes back to a distance it had 4 moves before.
 // The free cells c within D of z are enumerated by geometry (not only the rewarding ones: a cell
 // without reward has Delta = 0, so its credits add nothing), so that the lists depend on the grid
 // alone.
+struct MoveCells {
+  int back = 1;                              // remembered cells: y, then p, q, ...
+  int row[4], col[4];  // back[0] = y (the cell the move leaves); memory 4 remembers 4
+};
+
+MoveCells move_cells(const Grid& grid, CellId z, int m, int s) {
+  const Cell zc = grid.cell(z);
+  MoveCells mc;
+  mc.row[0] = zc.row - kRowStep[m], mc.col[0] = zc.col - kColStep[m];
+  const int L = slot_moves(s);
+  for (int i = 0, code = slot_code(s); i < L; ++i, code /= 4) {
+    mc.row[i + 1] = mc.row[i] - kRowStep[code % 4], mc.col[i + 1] = mc.col[i] - kColStep[code % 4];
+    ++mc.back;
+  }
+  return mc;
+}
+
 template <class F>
 void for_each_credit(const Grid& grid, int D, CellId z, int m, int s, F&& f) {
   const Cell zc = grid.cell(z);
-  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
-  const bool has_p = s != kNoSlot;
-  const int pr = has_p ? yr - kRowStep[s] : 0, pcol = has_p ? ycol - kColStep[s] : 0;
+  const MoveCells mc = move_cells(grid, z, m, s);
   for (int r = std::max(0, zc.row - D); r <= std::min(grid.rows() - 1, zc.row + D); ++r) {
     const int span = D - std::abs(r - zc.row);
     for (int col = std::max(0, zc.col - span); col <= std::min(grid.cols() - 1, zc.col + span); ++col) {
       const CellId c = grid.id(r, col);
       const int d = std::abs(r - zc.row) + std::abs(col - zc.col);
       if (grid.blocked(c)) continue;
-      if (std::abs(r - yr) + std::abs(col - ycol) != d + 1) continue;
-      if (has_p && std::abs(r - pr) + std::abs(col - pcol) != d + 2) continue;
-      f(c, d);
+      bool farther = true;
+      for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
+      if (farther) f(c, d);
     }
   }
 }
 
-// Whether the move (z, m, s) exists on this grid: y = z - step(m) and p = y - step(s) are free.
+// Whether the move (z, m, s) exists on this grid: the cell it leaves and the earlier cells its
+// slot names are free.
 bool move_exists(const Grid& grid, CellId z, int m, int s) {
-  const Cell zc = grid.cell(z);
-  const int yr = zc.row - kRowStep[m], ycol = zc.col - kColStep[m];
-  if (!grid.inside(yr, ycol) || grid.blocked(grid.id(yr, ycol))) return false;
-  if (s == kNoSlot) return true;
-  const int pr = yr - kRowStep[s], pcol = ycol - kColStep[s];
-  return grid.inside(pr, pcol) && grid.free(grid.id(pr, pcol));
+  const MoveCells mc = move_cells(grid, z, m, s);
+  for (int i = 0; i < mc.back; ++i)
+    if (!grid.inside(mc.row[i], mc.col[i]) || grid.blocked(grid.id(mc.row[i], mc.col[i]))) return false;
+  return true;
 }
 
 // Delta(c, d) = w(c, d) - w(c, d + 1): what reaching level d of c adds to J.
@@ -161,8 +178,9 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
   return t.weight[base + d] - (d < t.D ? t.weight[base + d + 1] : 0.0);
 }
 
-// The levels each move credits, as indices c * (D + 1) + d. They depend on the grid and D only,
-// so they are kept while those stay the same (between the steps of a mission).
+// The levels each move credits (for the memory of t.slots), as indices c * (D + 1) + d. They
+// depend on the grid and D only, so they are kept while those stay the same (between the steps
+// of a mission).
 bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   const Grid& grid = *request.grid;
   t.delta.resize(t.weight.size());
@@ -171,35 +189,37 @@ bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::tim
   std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
   for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
   for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
-  if (key == t.credits_for && t.credits_D == t.D) return true;
-  t.credits_for.clear();  // the lists are incomplete until the end
-  t.credit_first.assign(1, 0);
-  t.credit_level.clear();
+  BnbPlanner::Tables::Credits& lists = t.credit_lists[t.slots == kSlots ? 0 : 1];
+  if (key == lists.built_for && lists.D == t.D) return true;
+  lists.built_for.clear();  // the lists are incomplete until the end
+  lists.first.assign(1, 0);
+  lists.level.clear();
   for (CellId z = 0; z < grid.size(); ++z) {
-    if ((z & 1023) == 0 && Clock::now() > deadline) return false;
+    if ((z & 255) == 0 && Clock::now() > deadline) return false;
     for (int m = 0; m < 4; ++m)
-      for (int s = 0; s < kSlots; ++s) {
+      for (int s = 0; s < t.slots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
           for_each_credit(grid, t.D, z, m, s, [&](CellId c, int d) {
-            t.credit_level.push_back(static_cast<std::int32_t>(c * (t.D + 1) + d));
+            lists.level.push_back(static_cast<std::int32_t>(c * (t.D + 1) + d));
           });
-        t.credit_first.push_back(static_cast<std::int32_t>(t.credit_level.size()));
+        lists.first.push_back(static_cast<std::int32_t>(lists.level.size()));
       }
   }
-  t.credits_for = std::move(key);
-  t.credits_D = t.D;
+  lists.built_for = std::move(key);
+  lists.D = t.D;
   return true;
 }
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
 bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
-  const std::size_t moves = t.credit_first.size() - 1;
+  const BnbPlanner::Tables::Credits& lists = t.credits();
+  const std::size_t moves = lists.first.size() - 1;
   t.move_gain.resize(moves);
   for (std::size_t i = 0; i < moves; ++i) {
     if ((i & 16383) == 0 && Clock::now() > deadline) return false;
     double gain = 0;
-    for (std::int32_t k = t.credit_first[i]; k < t.credit_first[i + 1]; ++k)
-      gain += t.delta[t.credit_level[k]] - t.nu[t.credit_level[k]];
+    for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k)
+      gain += t.delta[lists.level[k]] - t.nu[lists.level[k]];
     t.move_gain[i] = gain;
   }
   return true;
@@ -208,17 +228,23 @@ bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock:
 // One node of the backward DP over (node, direction into its cell): the best sum of move gains
 // from v to a goal node, per slot, from its successors' (which have higher indices).
 void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
-  double* out = &t.to_go[static_cast<std::size_t>(v) * kSlots];
-  std::fill(out, out + kSlots, 0.0);
+  const int slots = t.slots;
+  double* out = &t.to_go[static_cast<std::size_t>(v) * slots];
+  std::fill(out, out + slots, 0.0);
   if (dag.is_goal(v)) return;
-  std::fill(out, out + kSlots, kNegInf);
+  std::fill(out, out + slots, kNegInf);
   const CellId y = dag.cell(v);
   for (ProductNode w : dag.successors(v)) {
     const CellId z = dag.cell(w);
     const int m = move_direction(y, z, t.cols);
-    const double rest = t.to_go[static_cast<std::size_t>(w) * kSlots + m];
-    const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots];
-    for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest);
+    const double* rest = &t.to_go[static_cast<std::size_t>(w) * slots];
+    const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * slots];
+    if (slots == kSlots) {
+      for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest[m]);
+    } else {
+      const std::uint16_t* after = &t.slot_after[static_cast<std::size_t>(m) * slots];
+      for (int s = 0; s < slots; ++s) out[s] = std::max(out[s], gain[s] + rest[after[s]]);
+    }
   }
 }
 
@@ -260,7 +286,7 @@ bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode so
 bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   const ProductDag& dag = *request.dag;
   const auto start = Clock::now();
-  const std::size_t size = static_cast<std::size_t>(dag.node_count()) * kSlots;
+  const std::size_t size = static_cast<std::size_t>(dag.node_count()) * t.slots;
   if (t.to_go_size < size) {
     t.to_go.reset(new double[size]);
     t.to_go_size = size;
@@ -308,16 +334,18 @@ void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::
   int slot = kNoSlot;
   while (!dag.is_goal(v)) {
     ProductNode next = kNoNode;
-    int next_slot = kNoSlot;
+    int next_m = 0, next_slot = kNoSlot;
     double best = kNegInf;
     for (ProductNode w : dag.successors(v)) {
       const int m = move_direction(dag.cell(v), dag.cell(w), t.cols);
-      const double got = t.move_gain[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * kSlots + slot] +
-                         t.to_go[static_cast<std::size_t>(w) * kSlots + m];
-      if (got > best) best = got, next = w, next_slot = m;
+      const int after = t.next(m, slot);
+      const double got = t.move_gain[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * t.slots + slot] +
+                         t.to_go[static_cast<std::size_t>(w) * t.slots + after];
+      if (got > best) best = got, next = w, next_m = m, next_slot = after;
     }
-    const std::size_t move = (static_cast<std::size_t>(dag.cell(next)) * 4 + next_slot) * kSlots + slot;
-    for (std::int32_t k = t.credit_first[move]; k < t.credit_first[move + 1]; ++k) ++credits[t.credit_level[k]];
+    const std::size_t move = (static_cast<std::size_t>(dag.cell(next)) * 4 + next_m) * t.slots + slot;
+    const BnbPlanner::Tables::Credits& lists = t.credits();
+    for (std::int32_t k = lists.first[move]; k < lists.first[move + 1]; ++k) ++credits[lists.level[k]];
     v = next, slot = next_slot;
     plan.push_back(v);
   }
@@ -328,10 +356,42 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const
   double M = 0;
   for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
     M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
-  return M + t.to_go[static_cast<std::size_t>(request.source) * kSlots + kNoSlot];
+  return M + t.to_go[static_cast<std::size_t>(request.source) * t.slots + kNoSlot];
+}
+
+// The slots of a memory and their transitions.
+void set_memory(BnbPlanner::Tables& t, int memory) {
+  t.slots = slot_count(memory);
+  t.slot_after.resize(static_cast<std::size_t>(t.slots) * 4);
+  for (int m = 0; m < 4; ++m)
+    for (int s = 0; s < t.slots; ++s)
+      t.slot_after[static_cast<std::size_t>(m) * t.slots + s] = static_cast<std::uint16_t>(next_slot(t.slots, m, s));
 }
 
 }  // namespace
+
+bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb, Clock::time_point deadline) {
+  // Measured on 10x10-24x24 steps: the DP at memory 4 takes 10-12x the time of memory 2's.
+  constexpr double kDpRatio = 12;
+  constexpr double kDpsAhead = 4;  // the switch, and time for a few DP solves after it
+  constexpr int kLong = 4;
+  // Its tables: the DP's, and the credit lists, about 17x memory 2's (85 slots for 5, each
+  // crediting fewer levels).
+  const double nodes = request.dag->node_count() - request.source;
+  const double bytes = nodes * slot_count(kLong) * sizeof(double) +
+                       17.0 * static_cast<double>(t.credit_lists[0].level.size() + t.credit_lists[0].first.size()) *
+                           sizeof(std::int32_t);
+  if (t.slots != kSlots || bytes > max_mb * (1 << 20)) return false;
+  if (Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(kDpRatio * kDpsAhead * t.dp_seconds)) > deadline)
+    return false;
+  set_memory(t, kLong);
+  if (build_credits(request, t, deadline) && build_move_gains(t, deadline) && build_to_go(request, t, deadline))
+    return true;
+  set_memory(t, 2);  // too late: back to memory 2 (its lists are kept), the multipliers as they are
+  rebuild(request, t);
+  return false;
+}
 
 bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_prefix(t);
@@ -341,6 +401,7 @@ bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_poin
 
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_terms(request, t);
+  set_memory(t, 2);
   if (Clock::now() > deadline || !build_high(request, t, deadline)) return false;
   // Levels the root has already reached are never reached again: their credits are pure
   // overcount, so their multiplier is 1 (nu = Delta) from the start. So are the high cells'
@@ -364,10 +425,9 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
 // 1 - (times the DP's best plan credits level d of c), over the levels the root has not reached.
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
-               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start) {
-  // Measured on the 10x10..20x20 first steps at spare energy 16..30: a large first step
-  // (the target is the incumbent's, often well below the optimum) and patience of 5.
-  constexpr double kFirstTheta = 4.0;
+               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start,
+               double first_theta) {
+  // Measured on the 10x10..20x20 first steps at spare energy 16..30: patience of 5.
   constexpr int kStall = 5;
   constexpr double kMinTheta = 1e-4;
   constexpr double kClose = 1e-4;     // stop when the bound is this close to the target (relative)
@@ -376,7 +436,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   const int D = t.D, cells = static_cast<int>(nearest.size());
   std::vector<double> best_nu = t.nu;
   double best = root_bound(request, t, nearest);
-  double theta = kFirstTheta;
+  double theta = first_theta;
   int stall = 0;
   std::vector<std::int32_t> credits(t.nu.size(), 0);
   std::vector<ProductNode> plan;

@@ -22,7 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using bnb_bound::kNoSlot;
-using bnb_bound::kSlots;
 using bnb_bound::move_direction;
 // States with less spare energy than this skip the table of finished states (measured: their
 // repeats are rare and a look-up is a cache miss).
@@ -222,7 +221,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // little slack for their rounding.
   double bound(ProductNode v, int slot, double J, double left, double nu) const {
     if (dag.is_goal(v)) return J + 1e-9;  // a plan: nothing more to come
-    return bound(t.to_go[static_cast<std::size_t>(v) * kSlots + slot], J, left, nu, high(dag.cell(v), dag.energy(v)));
+    return bound(t.to_go[static_cast<std::size_t>(v) * t.slots + slot], J, left, nu, high(dag.cell(v), dag.energy(v)));
   }
   static double bound(double to_go, double J, double left, double nu, High h) {
     return J + std::min(to_go + nu + h.nu, left + h.capacity) + 1e-9;
@@ -350,8 +349,9 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     for (ProductNode w : dag.successors(v)) {
       const CellId z = dag.cell(w);
       const int m = move_direction(x, z, t.cols);
-      const double optimistic = bound(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * kSlots + slot] +
-                                          t.to_go[static_cast<std::size_t>(w) * kSlots + m],
+      const int after = t.next(m, slot);
+      const double optimistic = bound(t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * t.slots + slot] +
+                                          t.to_go[static_cast<std::size_t>(w) * t.slots + after],
                                       J, ordinary_left, unreached_nu, high_here);
       if (!improves(optimistic)) {
         if (stopped) open_bound = std::max(open_bound, optimistic);
@@ -362,7 +362,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
                         t.cell_key[2 * static_cast<std::size_t>(z) + 1]);
       double ordinary = 0, nu_taken = 0;
       const double gain = gain_of(z, ordinary, nu_taken);
-      Child c{w, m, gain, bound_after(w, m, J + gain, ordinary, nu_taken)};
+      Child c{w, after, gain, bound_after(w, after, J + gain, ordinary, nu_taken)};
       int i = n++;
       // Bounds within kOrderTolerance are ties, left in the successors' order: their last bits
       // carry the rounding of the running sums, which depends on the path the search took.
@@ -414,11 +414,11 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       Child pick{kNoNode, 0, 0, kNegInf};
       for (ProductNode w : dag.successors(v)) {
         const CellId z = dag.cell(w);
-        const int s = move_direction(dag.cell(v), z, t.cols);
+        const int after = t.next(move_direction(dag.cell(v), z, t.cols), slot);
         double ordinary = 0, nu_taken = 0;
         const double gain = gain_of(z, ordinary, nu_taken);
-        const double b = bound_after(w, s, J + gain, ordinary, nu_taken);
-        if (b > pick.bound) pick = {w, s, gain, b};
+        const double b = bound_after(w, after, J + gain, ordinary, nu_taken);
+        if (b > pick.bound) pick = {w, after, gain, b};
       }
       apply(dag.cell(pick.node));
       path.push_back(pick.node);
@@ -484,7 +484,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
         for (ProductNode w : dag.successors(from.node)) {
           if (!count_node()) break;
           const CellId z = dag.cell(w);
-          const int m = move_direction(dag.cell(from.node), z, t.cols);
+          const int m = t.next(move_direction(dag.cell(from.node), z, t.cols), from.slot);
           double ordinary = 0, nu_taken = 0;
           const double gain = gain_of(z, ordinary, nu_taken);
           const Entry child{w, m, index, from.J + gain};
@@ -823,14 +823,19 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
     search.resume();
     search.node_limit = request.node_limit;
-    bnb_bound::tighten(
-        request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline,
-        [&](std::span<const ProductNode> plan) {
-          search.offer_from_root(plan);
-          return search.best - J0;
-        },
-        settings_.warm_multipliers ? std::span<const double>(last_nu_) : std::span<const double>());
+    const auto offer = [&](std::span<const ProductNode> plan) {
+      search.offer_from_root(plan);
+      return search.best - J0;
+    };
+    bnb_bound::tighten(request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline, offer,
+                       settings_.warm_multipliers ? std::span<const double>(last_nu_) : std::span<const double>());
     if (settings_.warm_multipliers) last_nu_ = tables_.nu;
+    // Then credits with a longer memory, the descent going on from the multipliers found (with
+    // a shorter first step: they are close to their best already).
+    if (settings_.credit_memory >= 4 &&
+        bnb_bound::lengthen_memory(request, tables_, settings_.long_memory_max_mb, search.deadline))
+      bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations, search.deadline, offer,
+                         {}, settings_.long_memory_theta);
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);

@@ -2,6 +2,7 @@
 // cell, the split into high-reward and DP cells, the move gains and the DP bound to the goal.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <span>
@@ -10,9 +11,45 @@
 
 namespace eisp::bnb_bound {
 
-// A DP state's slot: the direction (N, E, S, W) of the move into the current cell, 4 for none.
-inline constexpr int kSlots = 5;
+// A DP state's slot: the last moves of the path into the current cell, at most memory - 1 of
+// them (the credits of a move are measured against the memory - 1 cells before its own: see
+// bnb_bound.cpp). Slots 0-3: one move (N, E, S, W) behind; 4: none (the root); then the states
+// with 2, 3, ... moves behind, numbered offset(L) + sum of move_i 4^i (move_0 the last one).
 inline constexpr int kNoSlot = 4;
+inline constexpr int kSlots = 5;  // memory 2 (the default): 0-3 and none
+inline constexpr int slot_count(int memory) {
+  int slots = 1, block = 1;
+  for (int L = 1; L < memory; ++L) slots += (block *= 4);
+  return slots;
+}
+// The first slot of the states with L >= 2 moves behind (those with 1 are 0-3).
+inline constexpr int slot_offset(int L) { return L <= 1 ? 0 : slot_count(L); }
+// The memory whose slot count is `slots`.
+inline constexpr int memory_of(int slots) {
+  int memory = 1;
+  while (slot_count(memory) < slots) ++memory;
+  return memory;
+}
+// The number of moves behind a slot, and their code (sum of move_i 4^i).
+inline constexpr int slot_moves(int s) {
+  if (s == kNoSlot) return 0;
+  if (s < kNoSlot) return 1;
+  int L = 2;
+  while (slot_offset(L + 1) <= s) ++L;
+  return L;
+}
+inline constexpr int slot_code(int s) { return s < kNoSlot ? s : s == kNoSlot ? 0 : s - slot_offset(slot_moves(s)); }
+
+// The slot after a move in direction m from a state in slot s (of `slots` slots).
+inline constexpr int next_slot(int slots, int m, int s) {
+  if (slots == kSlots || s == kNoSlot) return m;
+  const int memory = memory_of(slots);
+  const int L = std::min(slot_moves(s) + 1, memory - 1);
+  int keep = 1;
+  for (int i = 1; i < L; ++i) keep *= 4;
+  const int code = (slot_code(s) * 4 + m) % (keep * 4);
+  return L == 1 ? code : slot_offset(L) + code;
+}
 
 // Direction of the move y -> z between grid neighbours (N/S tested first: with one column,
 // +-1 is a vertical move).
@@ -31,6 +68,12 @@ using Clock = std::chrono::steady_clock;
 // `deadline` passed before they were done.
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
 
+// Moves the tables (at memory 2) to credits with a memory of 4, the multipliers kept (the bound
+// can only go down). False, the tables left at memory 2, when the DP table would take more than
+// `max_mb` or the switch would not leave time for a few DP solves before `deadline`.
+bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
+                     Clock::time_point deadline = Clock::time_point::max());
+
 // Rebuilds the tables that depend on the multipliers nu (after they changed); false (the DP's
 // table unusable) when `deadline` passed first.
 bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
@@ -46,8 +89,13 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t);
 // `on_plan`, which returns the target then known (e.g. raised by that plan). Leaves the tables
 // at the best multipliers found and returns their root_bound. `start`, when it holds a value per
 // level (the last step's multipliers), is where the descent begins on the levels not fixed.
+// `first_theta` is the first Polyak step factor: measured on the 10x10..20x20 first steps at
+// spare energy 16..30, a large first step from the start multipliers (the target is the
+// incumbent's, often well below the optimum), 1 when the descent goes on from multipliers near
+// their best (after lengthen_memory).
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
-               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start = {});
+               const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start = {},
+               double first_theta = 4.0);
 
 }  // namespace eisp::bnb_bound

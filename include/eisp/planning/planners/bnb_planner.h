@@ -31,6 +31,16 @@ class BnbPlanner final : public Planner {
     // A step the passes have not proven in half its time limit: beams of growing width improve
     // the incumbent until three quarters of it, then the passes go on.
     bool widening_beams = true;
+    // The cells of the path the credits of a move are measured against on the steps that reach
+    // the Lagrangian stage: 2 (the cell the move leaves and the one before), or 4 (and the two
+    // before those: no credit for coming back to a distance of 4 moves before). The stage
+    // descends at memory 2, then at 4 for at most long_memory_iterations more DP solves (first
+    // step factor long_memory_theta), each 10-20x the cost (85 slots per node instead of 5).
+    // Memory 4 is skipped when its tables would exceed long_memory_max_mb.
+    int credit_memory = 4;
+    int long_memory_iterations = 50;
+    double long_memory_theta = 1.0;
+    double long_memory_max_mb = 512;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -69,18 +79,26 @@ class BnbPlanner final : public Planner {
     // Lagrangian relaxation of "each level (c, d) adds to J once": nu(c, d) in [0, Delta(c, d)]
     // is paid up front for every level not yet reached and taken off each credit of it.
     std::vector<double> delta;               // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
-    std::vector<std::int32_t> credit_first;  // per move (z * 4 + m) * 5 + s: offsets into credit_level
-    std::vector<std::int32_t> credit_level;  // levels c * (D + 1) + d the move credits (bnb_bound.cpp)
+    int slots = 5;                           // DP slots per node (bnb_bound.h: 5, or 85 with a memory of 4)
+    std::vector<std::uint16_t> slot_after;   // [m * slots + s]: the slot after a move m from slot s
+    int next(int m, int s) const { return slots == 5 ? m : slot_after[static_cast<std::size_t>(m) * slots + s]; }
+    // The levels each move credits, for one memory (bnb_bound.cpp), kept while the grid and D
+    // stay the same (between the steps of a mission).
+    struct Credits {
+      std::vector<std::int32_t> first;  // per move (z * 4 + m) * slots + s: offsets into level
+      std::vector<std::int32_t> level;  // levels c * (D + 1) + d the move credits
+      std::vector<std::uint8_t> built_for;  // the free cells and the columns they were built for
+      int D = -1;
+    };
+    Credits credit_lists[2];  // memory 2 and memory 4
+    const Credits& credits() const { return credit_lists[slots == 5 ? 0 : 1]; }
     std::vector<double> nu;                  // [c * (D + 1) + d]
     std::vector<double> nu_prefix;           // [c * (D + 2) + k] = sum of nu(c, d) over d < k
-    std::vector<double> move_gain;           // [z * 20 + m * 5 + s]: a move's credits less their nu
-    // [node * 5 + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
+    std::vector<double> move_gain;           // [(z * 4 + m) * slots + s]: a move's credits less their nu
+    // [node * slots + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
     // the first touch of its pages is part of the DP, which watches the clock)
     std::unique_ptr<double[]> to_go;
     std::size_t to_go_size = 0;
-    // The rewarding cells (R > 0) the credit lists were built for: kept while they stay the same.
-    std::vector<std::uint8_t> credits_for;
-    int credits_D = -1;
     double dp_seconds = 0;  // how long the last DP over to_go took
     // The few high-reward cells: their Lagrange shares and capacity count only while they are
     // still within reach (the others' are kept as running sums by the search).
