@@ -281,8 +281,12 @@ void expect_any_multipliers_bound_every_plan(bool long_memory) {
   EXPECT_EQ(walks, 3000);
 }
 
-TEST(BnbBound, AnyMultipliersBoundEveryPlan) { expect_any_multipliers_bound_every_plan(false); }
-TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) { expect_any_multipliers_bound_every_plan(true); }
+TEST(BnbBound, AnyMultipliersBoundEveryPlan) {
+  expect_any_multipliers_bound_every_plan(false);
+}
+TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) {
+  expect_any_multipliers_bound_every_plan(true);
+}
 
 TEST(BnbBound, SlotsOfAMemoryOfFourNameTheLastThreeMoves) {
   // From the root: S (2), S, E (1): the slot holds E + 4 S + 16 S = 41 after the 21 slots of

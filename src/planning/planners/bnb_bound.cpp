@@ -130,7 +130,7 @@ bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_p
 // without reward has Delta = 0, so its credits add nothing), so that the lists depend on the grid
 // alone.
 struct MoveCells {
-  int back = 1;                              // remembered cells: y, then p, q, ...
+  int back = 1;        // remembered cells: y, then p, q, ...
   int row[4], col[4];  // back[0] = y (the cell the move leaves); memory 4 remembers 4
 };
 
@@ -383,7 +383,8 @@ bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double m
                            sizeof(std::int32_t);
   if (t.slots != kSlots || bytes > max_mb * (1 << 20)) return false;
   if (Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(kDpRatio * kDpsAhead * t.dp_seconds)) > deadline)
+                         std::chrono::duration<double>(kDpRatio * kDpsAhead * t.dp_seconds)) >
+      deadline)
     return false;
   set_memory(t, kLong);
   if (build_credits(request, t, deadline) && build_move_gains(t, deadline) && build_to_go(request, t, deadline))

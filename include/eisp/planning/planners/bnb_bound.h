@@ -23,7 +23,9 @@ inline constexpr int slot_count(int memory) {
   return slots;
 }
 // The first slot of the states with L >= 2 moves behind (those with 1 are 0-3).
-inline constexpr int slot_offset(int L) { return L <= 1 ? 0 : slot_count(L); }
+inline constexpr int slot_offset(int L) {
+  return L <= 1 ? 0 : slot_count(L);
+}
 // The memory whose slot count is `slots`.
 inline constexpr int memory_of(int slots) {
   int memory = 1;
@@ -38,7 +40,9 @@ inline constexpr int slot_moves(int s) {
   while (slot_offset(L + 1) <= s) ++L;
   return L;
 }
-inline constexpr int slot_code(int s) { return s < kNoSlot ? s : s == kNoSlot ? 0 : s - slot_offset(slot_moves(s)); }
+inline constexpr int slot_code(int s) {
+  return s < kNoSlot ? s : s == kNoSlot ? 0 : s - slot_offset(slot_moves(s));
+}
 
 // The slot after a move in direction m from a state in slot s (of `slots` slots).
 inline constexpr int next_slot(int slots, int m, int s) {

@@ -78,23 +78,23 @@ class BnbPlanner final : public Planner {
     SearchState state;           // the calling thread's search state (count etc. reset by build)
     // Lagrangian relaxation of "each level (c, d) adds to J once": nu(c, d) in [0, Delta(c, d)]
     // is paid up front for every level not yet reached and taken off each credit of it.
-    std::vector<double> delta;               // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
-    int slots = 5;                           // DP slots per node (bnb_bound.h: 5, or 85 with a memory of 4)
-    std::vector<std::uint16_t> slot_after;   // [m * slots + s]: the slot after a move m from slot s
+    std::vector<double> delta;              // [c * (D + 1) + d] = w(c, d) - w(c, d + 1)
+    int slots = 5;                          // DP slots per node (bnb_bound.h: 5, or 85 with a memory of 4)
+    std::vector<std::uint16_t> slot_after;  // [m * slots + s]: the slot after a move m from slot s
     int next(int m, int s) const { return slots == 5 ? m : slot_after[static_cast<std::size_t>(m) * slots + s]; }
     // The levels each move credits, for one memory (bnb_bound.cpp), kept while the grid and D
     // stay the same (between the steps of a mission).
     struct Credits {
-      std::vector<std::int32_t> first;  // per move (z * 4 + m) * slots + s: offsets into level
-      std::vector<std::int32_t> level;  // levels c * (D + 1) + d the move credits
+      std::vector<std::int32_t> first;      // per move (z * 4 + m) * slots + s: offsets into level
+      std::vector<std::int32_t> level;      // levels c * (D + 1) + d the move credits
       std::vector<std::uint8_t> built_for;  // the free cells and the columns they were built for
       int D = -1;
     };
     Credits credit_lists[2];  // memory 2 and memory 4
     const Credits& credits() const { return credit_lists[slots == 5 ? 0 : 1]; }
-    std::vector<double> nu;                  // [c * (D + 1) + d]
-    std::vector<double> nu_prefix;           // [c * (D + 2) + k] = sum of nu(c, d) over d < k
-    std::vector<double> move_gain;           // [(z * 4 + m) * slots + s]: a move's credits less their nu
+    std::vector<double> nu;         // [c * (D + 1) + d]
+    std::vector<double> nu_prefix;  // [c * (D + 2) + k] = sum of nu(c, d) over d < k
+    std::vector<double> move_gain;  // [(z * 4 + m) * slots + s]: a move's credits less their nu
     // [node * slots + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
     // the first touch of its pages is part of the DP, which watches the clock)
     std::unique_ptr<double[]> to_go;
