@@ -397,10 +397,7 @@ void bench_settings(const BenchArgs& args) {
                   {"credit memory 2", true, false, 2}};
   for (const auto& v : variants) {
     BnbPlanner bnb(bnb_settings(v.widen, v.warm, v.memory));
-    const StepStats st = mission_steps(s24, bnb, 10, 1, 0);
-    std::printf("| 24x24 E=96 6 targets | %s | 10 | %d | %d | %d | %.0f | %.1f | %.4f%% |\n", v.name, st.steps,
-                st.proven, st.within, st.total_ms, st.max_ms, st.gaps.empty() ? 0.0 : 100 * median(st.gaps));
-    std::fflush(stdout);
+    print_mission("24x24 E=96 6 targets", v.name, 10, mission_steps(s24, bnb, 10, 1, 0));
   }
   std::printf("\n");
 }

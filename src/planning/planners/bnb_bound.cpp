@@ -183,13 +183,10 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
 // of a mission).
 bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   const Grid& grid = *request.grid;
-  t.delta.resize(t.weight.size());
-  for (CellId c = 0; c < grid.size(); ++c)
-    for (int d = 0; d <= t.D; ++d) t.delta[static_cast<std::size_t>(c) * (t.D + 1) + d] = level_delta(t, c, d);
   std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
   for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
   for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
-  BnbPlanner::Tables::Credits& lists = t.credit_lists[t.slots == kSlots ? 0 : 1];
+  BnbPlanner::Tables::Credits& lists = t.credits();
   if (key == lists.built_for && lists.D == t.D) return true;
   lists.built_for.clear();  // the lists are incomplete until the end
   lists.first.assign(1, 0);
@@ -403,6 +400,9 @@ bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_poin
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_terms(request, t);
   set_memory(t, 2);
+  t.delta.resize(t.weight.size());
+  for (CellId c = 0; c < request.grid->size(); ++c)
+    for (int d = 0; d <= t.D; ++d) t.delta[static_cast<std::size_t>(c) * (t.D + 1) + d] = level_delta(t, c, d);
   if (Clock::now() > deadline || !build_high(request, t, deadline)) return false;
   // Levels the root has already reached are never reached again: their credits are pure
   // overcount, so their multiplier is 1 (nu = Delta) from the start. So are the high cells'
@@ -411,7 +411,7 @@ bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point 
   t.nu.assign(t.weight.size(), 0.0);
   for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
     for (int l = t.high_index[c] >= 0 ? 0 : nearest[c]; l <= t.D; ++l)
-      t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = level_delta(t, c, l);
+      t.nu[static_cast<std::size_t>(c) * (t.D + 1) + l] = t.delta[static_cast<std::size_t>(c) * (t.D + 1) + l];
   if (!build_credits(request, t, deadline) || !build_move_gains(t, deadline)) return false;
   build_prefix(t);
   return Clock::now() <= deadline && build_to_go(request, t, deadline);

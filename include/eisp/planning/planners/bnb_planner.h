@@ -92,6 +92,7 @@ class BnbPlanner final : public Planner {
     };
     Credits credit_lists[2];  // memory 2 and memory 4
     const Credits& credits() const { return credit_lists[slots == 5 ? 0 : 1]; }
+    Credits& credits() { return credit_lists[slots == 5 ? 0 : 1]; }
     std::vector<double> nu;         // [c * (D + 1) + d]
     std::vector<double> nu_prefix;  // [c * (D + 2) + k] = sum of nu(c, d) over d < k
     std::vector<double> move_gain;  // [(z * 4 + m) * slots + s]: a move's credits less their nu
