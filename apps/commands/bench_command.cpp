@@ -483,8 +483,10 @@ void bench_large(const BenchArgs& args) {
   if (!args.quick) {
     print_mission("24x24 E=96 6 targets", "bnb", 10,
                   mission_steps(generate_scenario({24, 24, 96, 6}, 1), "bnb", 10, 0, 0));
-    print_mission("32x32 E=128 8 targets", "bnb", 1,
-                  mission_steps(generate_scenario({32, 32, 128, 8}, 1), "bnb", 1, 0, 0));
+    const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
+    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, "bnb", 1, 0, 0));
+    BnbPlanner memory2(bnb_settings(true, false, 2));  // the relaxation's effect at 1 s per step
+    print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
   }
   const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,

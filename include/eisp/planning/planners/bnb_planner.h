@@ -35,7 +35,7 @@ class BnbPlanner final : public Planner {
     // the Lagrangian stage: 2 (the cell the move leaves and the one before), or 4 (and the two
     // before those: no credit for coming back to a distance of 4 moves before). The stage
     // descends at memory 2, then at 4 for at most long_memory_iterations more DP solves (first
-    // step factor long_memory_theta), each 10-20x the cost (85 slots per node instead of 5).
+    // step factor long_memory_theta), each over 17x the DP states (85 slots per node, not 5).
     // Memory 4 is skipped when its tables would exceed long_memory_max_mb.
     int credit_memory = 4;
     int long_memory_iterations = 50;
