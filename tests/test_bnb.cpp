@@ -30,9 +30,11 @@ struct Variant {
   const char* name;
   BnbPlanner::Settings settings;
 };
-const Variant kVariants[] = {{"default", {}},
-                             {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}},
-                             {"lagrangian, memory 2", {.warmup_nodes = 0, .warmup_per_edge = 0, .credit_memory = 2}}};
+const Variant kVariants[] = {
+    {"default", {}},
+    {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}},
+    {"lagrangian, memory 2", {.warmup_nodes = 0, .warmup_per_edge = 0, .credit_memory = 2}},
+    {"lagrangian, no early beams", {.warmup_nodes = 0, .warmup_per_edge = 0, .early_beams = false}}};
 
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
@@ -473,16 +475,51 @@ TEST(Bnb, ProvenPlansDoNotDependOnTheThreadCount) {
   }
 }
 
+TEST(Bnb, PlansProvenByTheParallelPlainSearchDoNotDependOnTheThreadCount) {
+  // The plain search on every thread (as on large DAGs), then the plan picked: optimum and plan
+  // are the same for 1, 2 and 4 threads, and the optimum is brute force's.
+  BruteForcePlanner brute;
+  std::mt19937 rng(47);
+  int plain = 0;
+  for (int i = 0; i < 40; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 4, 4 + i % 2, 7);
+    const PlanRequest request = b.request(i % 3 == 2 ? some_source(b.dag, rng) : b.dag.source());
+    const double best = brute.solve(request).objective;
+    PlanResult first;
+    for (int threads : {1, 2, 4}) {
+      BnbPlanner bnb({.parallel_plain_edges = 0});
+      PlanRequest req = request;
+      req.threads = threads;
+      const PlanResult r = bnb.solve(req);
+      test::expect_valid_plan(req, r);
+      ASSERT_EQ(r.status, PlanStatus::optimal);
+      EXPECT_NEAR(r.objective, best, 1e-9);
+      plain += r.nodes_explored < 1000;  // proven by the plain search (its budget: 1000 nodes)
+      if (threads == 1) {
+        first = r;
+        continue;
+      }
+      EXPECT_EQ(r.path, first.path) << threads << " threads";
+      EXPECT_EQ(r.objective, first.objective);
+    }
+  }
+  EXPECT_GT(plain, 60);
+}
+
 TEST(Bnb, WholeMissionsPlanTheSameForEveryThreadCount) {
   // Generated 14x14 worlds with 25-30 spare moves: many steps reach the parallel passes, and their
   // plans hold ties that the order of children of equal bound decides. Every step's plan is the
   // same for 1 and 4 threads (seed 3 once differed at step 9, when the running sums kept the
   // rounding of the subtrees each thread had searched).
-  for (const std::uint64_t seed : {1, 3}) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    const Scenario scenario = generate_scenario({14, 14, 56, 5}, seed);
+  // Seed 1 again with the plain search on every thread (as on DAGs of over 50,000 edges).
+  for (const auto& [seed, settings] :
+       {std::pair{1, BnbPlanner::Settings{}}, {3, {}}, {1, {.parallel_plain_edges = 0}}}) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", parallel plain search above " +
+                 std::to_string(settings.parallel_plain_edges) + " edges");
+    const Scenario scenario = generate_scenario({14, 14, 56, 5}, static_cast<std::uint64_t>(seed));
     Mission one(scenario), four(scenario);
-    BnbPlanner bnb1, bnb4;
+    BnbPlanner bnb1(settings), bnb4(settings);
     for (int step = 0;; ++step) {
       SCOPED_TRACE("step " + std::to_string(step));
       one.arrive();

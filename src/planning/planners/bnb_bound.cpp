@@ -222,10 +222,25 @@ bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock:
   return true;
 }
 
+// The slots of a memory of four (85), and where a move m takes slot s, as to_go_of unrolls it.
+constexpr int kLongSlots = slot_count(4);
+constexpr int long_slot_after(int m, int s) {
+  return s == kNoSlot ? m : s < kNoSlot ? 5 + m + 4 * s : 21 + m + 4 * ((s - 5) % 16);
+}
+constexpr bool long_slots_unrolled() {
+  for (int m = 0; m < 4; ++m)
+    for (int s = 0; s < kLongSlots; ++s)
+      if (long_slot_after(m, s) != next_slot(kLongSlots, m, s)) return false;
+  return true;
+}
+static_assert(kLongSlots == 85 && long_slots_unrolled());
+
 // One node of the backward DP over (node, direction into its cell): the best sum of move gains
-// from v to a goal node, per slot, from its successors' (which have higher indices).
+// from v to a goal node, per slot, from its successors' (which have higher indices). Slots is
+// 5 or 85 (loops the compiler unrolls), or 0: another count, read from the tables.
+template <int Slots>
 void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
-  const int slots = t.slots;
+  const int slots = Slots > 0 ? Slots : t.slots;
   double* out = &t.to_go[static_cast<std::size_t>(v) * slots];
   std::fill(out, out + slots, 0.0);
   if (dag.is_goal(v)) return;
@@ -236,8 +251,20 @@ void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
     const int m = move_direction(y, z, t.cols);
     const double* rest = &t.to_go[static_cast<std::size_t>(w) * slots];
     const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * slots];
-    if (slots == kSlots) {
+    if constexpr (Slots == kSlots) {
       for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest[m]);
+    } else if constexpr (Slots == kLongSlots) {
+      // The slots after m (long_slot_after): 4 -> m, c < 4 -> 5 + m + 4c, and the 16 slots
+      // 5 + 16k + j of each k -> 21 + m + 4j, so those five blocks add the same 16 values.
+      double r[16];
+      for (int j = 0; j < 16; ++j) r[j] = rest[21 + m + 4 * j];
+      for (int c = 0; c < 4; ++c) out[c] = std::max(out[c], gain[c] + rest[5 + m + 4 * c]);
+      out[kNoSlot] = std::max(out[kNoSlot], gain[kNoSlot] + rest[m]);
+      for (int k = 0; k < 5; ++k) {
+        double* o = out + 5 + 16 * k;
+        const double* g = gain + 5 + 16 * k;
+        for (int j = 0; j < 16; ++j) o[j] = std::max(o[j], g[j] + r[j]);
+      }
     } else {
       const std::uint16_t* after = &t.slot_after[static_cast<std::size_t>(m) * slots];
       for (int s = 0; s < slots; ++s) out[s] = std::max(out[s], gain[s] + rest[after[s]]);
@@ -245,9 +272,19 @@ void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
   }
 }
 
-// DAGs with more nodes than this from the source run their DP on every thread (below it, the
-// threads' start costs more than they save).
-constexpr std::int64_t kParallelDpNodes = 200000;
+// The DP over the nodes [first, last), from the last down.
+void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
+  if (t.slots == kSlots)
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kSlots>(dag, t, v);
+  else if (t.slots == kLongSlots)
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kLongSlots>(dag, t, v);
+  else
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<0>(dag, t, v);
+}
+
+// DPs with more states than this (nodes from the source x slots) run on every thread (below
+// it, the threads' start costs more than they save).
+constexpr std::int64_t kParallelDpWork = 1000000;
 
 // The DP level by level on `threads` threads: nodes are numbered by decreasing energy and every
 // edge lowers it, so the nodes of one energy are independent and their successors are done.
@@ -266,7 +303,7 @@ bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode so
   const auto work = [&](int i) {
     while (level >= 0 && !late) {
       const ProductNode a = first[level], n = first[level + 1] - a;
-      for (ProductNode v = a + n * i / threads; v < a + n * (i + 1) / threads; ++v) to_go_of(dag, t, v);
+      to_go_of(dag, t, a + n * i / threads, a + n * (i + 1) / threads);
       sync.arrive_and_wait();
     }
   };
@@ -289,12 +326,12 @@ bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_
     t.to_go_size = size;
   }
   bool done = true;
-  if (t.threads > 1 && dag.node_count() - request.source > kParallelDpNodes) {
+  if (t.threads > 1 && static_cast<std::int64_t>(dag.node_count() - request.source) * t.slots > kParallelDpWork) {
     done = parallel_to_go(dag, t, request.source, t.threads, deadline);
   } else {
-    for (ProductNode v = dag.node_count() - 1; v >= request.source && done; --v) {
-      to_go_of(dag, t, v);
-      done = (v & 4095) != 0 || Clock::now() <= deadline;
+    for (ProductNode last = dag.node_count(); last > request.source && done; last -= 4096) {
+      to_go_of(dag, t, std::max(request.source, last - 4096), last);
+      done = Clock::now() <= deadline;
     }
   }
   t.dp_seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -453,70 +454,6 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     if (!done) open_bound = std::max(open_bound, bound(at, slot, J_at_v));
   }
 
-  // Beam search from the root (applied, J0 its coverage): level by level, the `width` partial
-  // plans of highest bound are extended by one move; a move into a goal node is a complete plan
-  // and offered. A heuristic for strong incumbents (the DFS proves); its candidates count as
-  // search nodes. Partial plans are kept as parent links and replayed onto the exact coverage.
-  void beam(ProductNode source, double J0, std::size_t width) {
-    struct Entry {
-      ProductNode node;
-      int slot;
-      std::int32_t parent;
-      double J;
-    };
-    struct Candidate {
-      double bound;
-      Entry entry;
-    };
-    std::vector<Entry> pool{{source, kNoSlot, -1, J0}};
-    std::vector<std::int32_t> level{0};
-    std::vector<Candidate> candidates;
-    std::vector<ProductNode> trail;
-    while (!level.empty() && !stopped) {
-      candidates.clear();
-      for (const std::int32_t index : level) {
-        if (Clock::now() > deadline) stop(PlanStatus::time_limit);  // replaying a long trail takes time
-        if (stopped) break;
-        trail.clear();
-        for (std::int32_t i = index; pool[i].parent >= 0; i = pool[i].parent) trail.push_back(pool[i].node);
-        for (auto it = trail.rbegin(); it != trail.rend(); ++it) apply(dag.cell(*it));
-        const Entry from = pool[index];
-        for (ProductNode w : dag.successors(from.node)) {
-          if (!count_node()) break;
-          const CellId z = dag.cell(w);
-          const int m = t.next(move_direction(dag.cell(from.node), z, t.cols), from.slot);
-          double ordinary = 0, nu_taken = 0;
-          const double gain = gain_of(z, ordinary, nu_taken);
-          const Entry child{w, m, index, from.J + gain};
-          if (dag.is_goal(w)) {
-            if (child.J > best) {
-              best = child.J;
-              best_path.assign(1, w);
-              for (auto it = trail.begin(); it != trail.end(); ++it) best_path.push_back(*it);
-              best_path.push_back(source);
-              std::reverse(best_path.begin(), best_path.end());
-            }
-            continue;
-          }
-          const double b = bound_after(w, m, child.J, ordinary, nu_taken);
-          if (improves(b)) candidates.push_back({b, child});
-        }
-        for (auto it = trail.begin(); it != trail.end(); ++it) undo(dag.cell(*it));
-        if (stopped) break;
-      }
-      if (candidates.size() > width) {
-        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(width), candidates.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
-        candidates.resize(width);
-      }
-      level.clear();
-      for (const Candidate& c : candidates) {
-        level.push_back(static_cast<std::int32_t>(pool.size()));
-        pool.push_back(c.entry);
-      }
-    }
-  }
-
   // The coverage of a complete plan, or -inf if it is not a plan from `source` to a goal node.
   double evaluate(std::span<const ProductNode> plan, ProductNode source) {
     if (!valid_plan(dag, source, plan)) return kNegInf;
@@ -594,6 +531,28 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     }
   }
 };
+
+// Rounds of work(i) on `threads` threads (i = 0 the calling one), with between two rounds
+// between() on one of them while the others wait; the rounds end when it returns false.
+template <class Work, class Between>
+void in_lockstep(std::size_t threads, const Work& work, const Between& between) {
+  if (threads == 1) {
+    do work(0);
+    while (between());
+    return;
+  }
+  bool more = true;
+  std::barrier sync(static_cast<std::ptrdiff_t>(threads), [&]() noexcept { more = between(); });
+  const auto rounds = [&](std::size_t i) {
+    while (more) {
+      work(i);
+      sync.arrive_and_wait();
+    }
+  };
+  std::vector<std::jthread> pool;
+  for (std::size_t i = 1; i < threads; ++i) pool.emplace_back(rounds, i);
+  rounds(0);
+}
 
 // The passes of the second stage on several threads: the root's subtrees `depth` moves down
 // (Item) are searched in their order by whichever thread is free, against a shared incumbent.
@@ -708,6 +667,122 @@ class ParallelPasses {
     }
   }
 
+  // Beam search from the root (applied in main, J0 its coverage): level by level, the `width`
+  // partial plans of highest bound are extended by one move; a move into a goal node is a
+  // complete plan. A heuristic for strong incumbents (the DFS proves); its candidates count as
+  // search nodes. Partial plans are kept as parent links and replayed onto each thread's exact
+  // coverage. A level's plans are split in order between the threads, and pruned against the
+  // incumbent of the level's start (and again after it), so the beam does not depend on the
+  // thread count.
+  void beam(std::size_t width) {
+    struct Entry {
+      ProductNode node;
+      int slot;
+      std::int32_t parent;
+      double J;
+    };
+    struct Candidate {
+      double bound;
+      Entry entry;
+    };
+    struct Goal {  // the best plan a thread completed in a level
+      double J = kNegInf;
+      std::int32_t parent = -1;
+      ProductNode node = kNoNode;
+    };
+    const std::size_t threads = others_.size() + 1;
+    const auto search_of = [&](std::size_t i) -> Search& { return i == 0 ? main_ : others_[i - 1]; };
+    std::vector<Entry> pool{{source_, kNoSlot, -1, J0_}};
+    std::vector<std::int32_t> level{0};
+    std::vector<std::vector<Candidate>> found(threads);
+    std::vector<Goal> goals(threads);
+    Shared shared;
+    shared.best = main_.best;
+    const std::int64_t base = main_.nodes, main_limit = main_.node_limit;
+    for (std::size_t i = 0; i < threads; ++i) {
+      Search& w = search_of(i);
+      w.shared = &shared;
+      w.deadline = main_.deadline;
+      w.floor = main_.floor;
+      w.best = main_.best;
+      w.nodes = w.flushed = 0;
+      w.node_limit = main_.node_limit - base;
+      w.stopped = false;
+    }
+    const auto expand = [&](std::size_t i) {
+      Search& w = search_of(i);
+      std::vector<ProductNode> trail;
+      found[i].clear();
+      goals[i] = Goal{};
+      const std::size_t n = level.size();
+      for (std::size_t k = n * i / threads; k < n * (i + 1) / threads && !w.stopped; ++k) {
+        if (Clock::now() > w.deadline) w.stop(PlanStatus::time_limit);  // replaying a long trail takes time
+        if (w.stopped) break;
+        const std::int32_t index = level[k];
+        trail.clear();
+        for (std::int32_t j = index; pool[j].parent >= 0; j = pool[j].parent) trail.push_back(pool[j].node);
+        for (auto it = trail.rbegin(); it != trail.rend(); ++it) w.apply(w.dag.cell(*it));
+        const Entry from = pool[index];
+        for (ProductNode v : w.dag.successors(from.node)) {
+          if (!w.count_node()) break;
+          const CellId z = w.dag.cell(v);
+          const int m = w.t.next(move_direction(w.dag.cell(from.node), z, w.t.cols), from.slot);
+          double ordinary = 0, nu_taken = 0;
+          const Entry child{v, m, index, from.J + w.gain_of(z, ordinary, nu_taken)};
+          if (w.dag.is_goal(v)) {
+            if (child.J > goals[i].J) goals[i] = {child.J, index, v};
+            continue;
+          }
+          const double b = w.bound_after(v, m, child.J, ordinary, nu_taken);
+          if (w.improves(b)) found[i].push_back({b, child});
+        }
+        for (const ProductNode v : trail) w.undo(w.dag.cell(v));
+      }
+    };
+    // Between levels, on one thread: the plans completed, then the next level.
+    const auto next_level = [&]() {
+      for (const Goal& g : goals) {
+        if (g.J <= main_.best) continue;
+        main_.best = g.J;
+        main_.best_path.assign(1, g.node);
+        for (std::int32_t j = g.parent; j >= 0; j = pool[j].parent) main_.best_path.push_back(pool[j].node);
+        std::reverse(main_.best_path.begin(), main_.best_path.end());
+      }
+      shared.best = main_.best;
+      level.clear();
+      if (shared.stop.load()) return false;
+      std::vector<Candidate> candidates;
+      for (const auto& list : found)
+        for (const Candidate& c : list)
+          if (main_.improves(c.bound)) candidates.push_back(c);
+      if (candidates.size() > width) {
+        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(width), candidates.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
+        candidates.resize(width);
+      }
+      for (const Candidate& c : candidates) {
+        level.push_back(static_cast<std::int32_t>(pool.size()));
+        pool.push_back(c.entry);
+      }
+      return !level.empty();
+    };
+    in_lockstep(threads, expand, next_level);
+    std::int64_t most = 0;
+    for (std::size_t i = 0; i < threads; ++i) {
+      Search& w = search_of(i);
+      shared.nodes += w.nodes - w.flushed;
+      most = std::max(most, w.nodes);
+      w.shared = nullptr;
+      w.best = main_.best;
+    }
+    longest += most;
+    parallel += shared.nodes.load();
+    main_.nodes = base + shared.nodes.load();
+    main_.node_limit = main_limit;
+    main_.stopped = shared.stop.load();
+    main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
+  }
+
   // Nodes of the passes, and of their busiest threads (summed over the passes).
   std::int64_t parallel = 0, longest = 0;
 
@@ -759,16 +834,31 @@ PlanResult untimely_result(const PlanRequest& request, const Coverage& coverage)
   return result;
 }
 
-// A step the passes did not prove in half its time: beams of growing width (4x the first's,
-// then 4x again) improve the incumbent until `until`, then the passes go on to the limit. A
-// beam keeps every partial plan it extended (width x depth entries): at most about 2^21.
-void widening_beams(Search& search, ProductNode source, double J0, Clock::time_point until, std::size_t width) {
+// Beams of growing width (4x each) from `width` until `until` (or the largest a beam may be:
+// it keeps every partial plan it extended, width x depth entries, at most about 2^21), or, if
+// `while_improving`, until one does not improve the incumbent. Used when the first beam is done
+// (early beams) and when the passes have not proven the step in half its time (then the passes
+// go on to the limit). Returns the width of the next beam: the one `until` stopped, or the one
+// after the last.
+template <class Beam>
+std::size_t widening_beams(Search& search, ProductNode source, const Beam& beam, Clock::time_point until,
+                           std::size_t width, bool while_improving = false) {
   constexpr std::size_t kMaxEntries = std::size_t{1} << 21;
   const std::size_t max_width = kMaxEntries / (static_cast<std::size_t>(search.dag.energy(source)) + 1);
+  const auto deadline = search.deadline;
   search.resume();
   search.deadline = until;
-  for (; !search.stopped && width <= max_width; width *= 4) search.beam(source, J0, width);
+  for (; !search.stopped && width <= max_width; width *= 4) {
+    const double before = search.best;
+    beam(width);
+    if (while_improving && !search.stopped && search.best <= before) {
+      width *= 4;
+      break;
+    }
+  }
   if (search.status == PlanStatus::time_limit) search.stopped = false;  // the beams' own deadline
+  search.deadline = deadline;
+  return width;
 }
 
 }  // namespace
@@ -800,7 +890,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   // so that a plan exists whatever the limits.
   search.offer(request.warm_start, request.source);
   search.offer(least_energy_path(dag, request.source), request.source);
-  critical_nodes_ = -1;
 
   search.recount(request.rewards);
   search.path.push_back(request.source);
@@ -819,7 +908,32 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   search.node_limit = std::min(
       request.node_limit,
       std::max(settings_.warmup_nodes, static_cast<std::int64_t>(settings_.warmup_per_edge * edges_from_source)));
-  search.passes(request.source, J0, upper);
+  // On a large DAG the plain search runs on every thread too. Its plan is then picked as after
+  // the second stage (the first within tolerance in the search's order), for every thread count.
+  std::int64_t parallel_nodes = 0, longest_nodes = 0;
+  const auto run_passes = [&](Clock::time_point until) {
+    search.deadline = until;
+    ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+    search.passes(upper, [&] { parallel.pass(); });
+    parallel_nodes += parallel.parallel;
+    longest_nodes += parallel.longest;
+  };
+  const auto pick = [&] {
+    search.pick(request.rewards, [&] {
+      ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+      const bool found = parallel.first_plan();
+      parallel_nodes += parallel.parallel;
+      longest_nodes += parallel.longest;
+      return found;
+    });
+  };
+  const bool parallel_plain =
+      edges_from_source > settings_.parallel_plain_edges && edges_from_source <= settings_.serial_plain_edges;
+  if (parallel_plain)
+    run_passes(deadline);
+  else
+    search.passes(request.source, J0, upper);
+  if (parallel_plain && !search.stopped) pick();
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
     search.resume();
     search.node_limit = request.node_limit;
@@ -839,45 +953,43 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);
-    if (tables_.horizon == 0)
-      search.beam(request.source, J0, static_cast<std::size_t>(std::max(1, settings_.beam_width)));
-    if (search.stopped) search.open_bound = upper;
-    std::int64_t parallel_nodes = 0, longest_nodes = 0;
-    const auto run_passes = [&](Clock::time_point until) {
-      search.deadline = until;
+    const auto beam = [&](std::size_t width) {
       ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
-      search.passes(upper, [&] { parallel.pass(); });
+      parallel.beam(width);
       parallel_nodes += parallel.parallel;
       longest_nodes += parallel.longest;
     };
+    // Beams for the incumbent (they make full plans: not with a horizon). The first, then (early
+    // beams) wider ones while they improve it, for as long as the step has taken so far.
+    const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
+    std::size_t next_width = 4 * width;
+    if (tables_.horizon == 0) beam(width);
+    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
+      const auto now = Clock::now();
+      next_width =
+          widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);
+      if (!search.stopped) search.resume();
+    }
+    if (search.stopped) search.open_bound = upper;
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
-      widening_beams(search, request.source, J0, start + (deadline - start) * 3 / 4,
-                     4 * static_cast<std::size_t>(std::max(1, settings_.beam_width)));
+      widening_beams(search, request.source, beam, start + (deadline - start) * 3 / 4, next_width);
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();
         run_passes(deadline);
       }
     }
-    if (!search.stopped)
-      search.pick(request.rewards, [&] {
-        ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
-        const bool found = parallel.first_plan();
-        parallel_nodes += parallel.parallel;
-        longest_nodes += parallel.longest;
-        return found;
-      });
-    critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
+    if (!search.stopped) pick();
   }
+  critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
   search.undo(dag.cell(request.source));
 
   PlanResult result;
   result.path = std::move(search.best_path);
   result.status = search.stopped ? search.status : PlanStatus::optimal;
   result.nodes_explored = search.nodes;
-  if (critical_nodes_ < 0) critical_nodes_ = search.nodes;
   result.bound =
       search.stopped ? std::min(upper, std::max({search.best, search.floor, search.open_bound})) : search.best;
   finish_result(request, tables_.coverage, result);

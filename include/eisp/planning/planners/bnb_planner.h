@@ -23,6 +23,13 @@ class BnbPlanner final : public Planner {
     // prove gets the Lagrangian bound and the beam search, then the search again.
     std::int64_t warmup_nodes = 1000;
     double warmup_per_edge = 2.0;
+    // A DAG with more edges than parallel_plain_edges from the source, and at most
+    // serial_plain_edges, runs the plain search on every thread (and then picks its plan as the
+    // second stage does, so that it is the same for any count). Above, the plain search of a
+    // step ends at its limit, and a second thread searching the next subtree slowed the first
+    // one more than it found (measured on 200x200, docs/benchmarks.md).
+    double parallel_plain_edges = 50000;
+    double serial_plain_edges = 5e6;
     int tighten_iterations = 100;  // DP solves of the subgradient descent, at most
     int beam_width = 64;           // partial plans kept per depth by the beam search
     // The subgradient descent of a step starts from the multipliers the last step of this planner
@@ -31,6 +38,9 @@ class BnbPlanner final : public Planner {
     // A step the passes have not proven in half its time limit: beams of growing width improve
     // the incumbent until three quarters of it, then the passes go on.
     bool widening_beams = true;
+    // Right after the first beam: beams of growing width (4x, 16x ...) for as long as the step
+    // has taken so far. The search proves most hard steps soon once it has their optimum.
+    bool early_beams = true;
     // The cells of the path the credits of a move are measured against on the steps that reach
     // the Lagrangian stage: 2 (the cell the move leaves and the one before), or 4 (and the two
     // before those: no credit for coming back to a distance of 4 moves before). The stage
