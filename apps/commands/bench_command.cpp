@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -313,14 +314,6 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::fflush(stdout);
 }
 
-BnbPlanner::Settings bnb_settings(bool widening_beams, bool warm_multipliers, int credit_memory = 4) {
-  BnbPlanner::Settings settings;
-  settings.widening_beams = widening_beams;
-  settings.warm_multipliers = warm_multipliers;
-  settings.credit_memory = credit_memory;
-  return settings;
-}
-
 // A first step solved by bnb with `settings` on one thread.
 template <class Step>
 PlanResult one_thread(const Step& step, const BnbPlanner::Settings& settings, double limit) {
@@ -336,7 +329,7 @@ void memory_row(const RuntimeCase& c, double limit) {
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
   PlanResult r[2];
   for (int k = 0; k < 2; ++k) {
-    r[k] = one_thread(step, bnb_settings(true, false, k == 0 ? 4 : 2), limit);
+    r[k] = one_thread(step, {.credit_memory = k == 0 ? 4 : 2}, limit);
     std::printf(" %.1f | %lld | %.3f%% | %s |", r[k].solve_ms, static_cast<long long>(r[k].nodes_explored),
                 100 * (r[k].bound - r[k].objective) / r[k].bound, std::string(to_string(r[k].status)).c_str());
   }
@@ -349,7 +342,7 @@ void incumbent_row(const RuntimeCase& c, double limit) {
   const auto step = first_step(c);
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
   for (const bool widen : {true, false}) {
-    const PlanResult r = one_thread(step, bnb_settings(widen, false), limit);
+    const PlanResult r = one_thread(step, {.widening_beams = widen}, limit);
     std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * (r.bound - r.objective) / r.bound,
                 std::string(to_string(r.status)).c_str());
   }
@@ -387,17 +380,14 @@ void bench_settings(const BenchArgs& args) {
       "| world | setting | s per step | steps | proven | proven or within 0.1%% | total ms | slowest step ms | "
       "median gap |\n|---|---|---|---|---|---|---|---|---|\n");
   const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
-  const struct {
-    const char* name;
-    bool widen, warm;
-    int memory;
-  } variants[] = {{"default", true, false, 4},
-                  {"no widening beams", false, false, 4},
-                  {"warm multipliers", true, true, 4},
-                  {"credit memory 2", true, false, 2}};
-  for (const auto& v : variants) {
-    BnbPlanner bnb(bnb_settings(v.widen, v.warm, v.memory));
-    print_mission("24x24 E=96 6 targets", v.name, 10, mission_steps(s24, bnb, 10, 1, 0));
+  const std::pair<const char*, BnbPlanner::Settings> variants[] = {{"default", {}},
+                                                                   {"no early beams", {.early_beams = false}},
+                                                                   {"no widening beams", {.widening_beams = false}},
+                                                                   {"warm multipliers", {.warm_multipliers = true}},
+                                                                   {"credit memory 2", {.credit_memory = 2}}};
+  for (const auto& [name, settings] : variants) {
+    BnbPlanner bnb(settings);
+    print_mission("24x24 E=96 6 targets", name, 10, mission_steps(s24, bnb, 10, 1, 0));
   }
   std::printf("\n");
 }
@@ -481,11 +471,14 @@ void bench_large(const BenchArgs& args) {
   const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
   print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
   if (!args.quick) {
-    print_mission("24x24 E=96 6 targets", "bnb", 10,
-                  mission_steps(generate_scenario({24, 24, 96, 6}, 1), "bnb", 10, 0, 0));
+    const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
+    print_mission("24x24 E=96 6 targets", "bnb", 10, mission_steps(s24, "bnb", 10, 0, 0));
+    BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
+    print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
+                  mission_steps(s24, plain_on_one, 10, 0, 0));
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
     print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, "bnb", 1, 0, 0));
-    BnbPlanner memory2(bnb_settings(true, false, 2));  // the relaxation's effect at 1 s per step
+    BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
   }
   const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
