@@ -176,6 +176,27 @@ TEST(HorizonOption, MilpRejectsAHorizon) {
   }
 }
 
+TEST(HorizonOption, AMilpMissionWithAHorizonIsRefusedBeforeItStarts) {
+  // Not at its first step, after the run's header: before the mission starts.
+  Scenario s = test::random_world(1);
+  s.planner.backend = "milp";
+  s.planner.horizon = 4;
+  bool started = false;
+  MissionOptions options;
+  options.on_start = [&](const Mission&) { started = true; };
+  try {
+    run_mission(s, options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "planner.horizon");
+    EXPECT_EQ(std::string(e.what()),
+              "planner.horizon: the milp backend plans the full problem only: use bnb or brute, or 0");
+  }
+  EXPECT_FALSE(started);
+  s.planner.backend = "bnb";  // the backends that plan horizons are accepted
+  EXPECT_NO_THROW(run_mission(s));
+}
+
 // Whole missions with a horizon keep the rules of SPEC §7 and plan horizon plans at every step.
 TEST(HorizonMission, MissionsKeepTheRules) {
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {

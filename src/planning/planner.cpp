@@ -41,6 +41,11 @@ std::vector<CellId> path_cells(const ProductDag& dag, std::span<const ProductNod
   return cells;
 }
 
+InputError horizon_refused(std::string_view backend) {
+  return InputError("planner.horizon",
+                    "the " + std::string(backend) + " backend plans the full problem only: use bnb or brute, or 0");
+}
+
 std::vector<ProductNode> least_energy_path(const ProductDag& dag, ProductNode source) {
   // Greedy descent on the grid's energy-to-goal: a successor whose cell is one least-energy step
   // closer always exists in the pruned DAG.

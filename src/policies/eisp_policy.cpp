@@ -8,7 +8,10 @@ PlanningPolicy::PlanningPolicy(const Scenario& scenario, ProductDag dag, Planner
     : scenario_(&scenario),
       dag_(std::move(dag)),
       owned_planner_(planner ? nullptr : make_planner(scenario.planner.backend)),
-      planner_(planner ? planner : owned_planner_.get()) {}
+      planner_(planner ? planner : owned_planner_.get()) {
+  // Refused before the mission starts, not at its first step.
+  if (scenario.planner.horizon > 0 && !planner_->plans_horizons()) throw horizon_refused(planner_->name());
+}
 
 PlanRequest PlanningPolicy::request_from(ProductNode source, const std::vector<double>& rewards) const {
   if (source == kNoNode) throw std::logic_error("PlanningPolicy: the robot's state is not a node of the product DAG");

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "eisp/input_error.h"
 #include "eisp/model/grid.h"
 #include "eisp/planning/coverage.h"
 #include "eisp/planning/product_dag.h"
@@ -66,7 +67,12 @@ class Planner {
   virtual ~Planner() = default;
   virtual std::string_view name() const = 0;
   virtual PlanResult solve(const PlanRequest& request) = 0;
+  // Whether the backend plans with a receding horizon (PlanRequest::horizon > 0).
+  virtual bool plans_horizons() const { return false; }
 };
+
+// The error of a backend asked for a horizon it does not plan (names planner.horizon).
+InputError horizon_refused(std::string_view backend);
 
 // Backends by name: "bnb" (default), "milp", "brute" (exhaustive, tiny instances only).
 std::unique_ptr<Planner> make_planner(std::string_view name);

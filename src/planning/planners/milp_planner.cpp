@@ -318,8 +318,7 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
 PlanResult MilpPlanner::solve(const PlanRequest& request) {
   const auto start = Clock::now();
   // The horizon plans' completion (docs/design.md) is a rule, not constraints of this model.
-  if (request.horizon > 0)
-    throw InputError("planner.horizon", "the milp backend plans the full problem only: use bnb or brute, or 0");
+  if (request.horizon > 0) throw horizon_refused(name());
   const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
   PlanResult result;
   if (request.dag->is_goal(request.source)) {

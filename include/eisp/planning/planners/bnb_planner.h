@@ -62,6 +62,7 @@ class BnbPlanner final : public Planner {
   explicit BnbPlanner(Settings settings) : settings_(settings) {}
 
   std::string_view name() const override { return "bnb"; }
+  bool plans_horizons() const override { return true; }
   // Honours the time and node limits; the result's bound is proven (>= objective) whatever the
   // status. The warm start, when it is a valid plan, is the first incumbent.
   PlanResult solve(const PlanRequest& request) override;

@@ -9,6 +9,7 @@ namespace eisp {
 class BruteForcePlanner final : public Planner {
  public:
   std::string_view name() const override { return "brute"; }
+  bool plans_horizons() const override { return true; }
   // Honours the node limit (counts enumerated product nodes) and the time limit.
   PlanResult solve(const PlanRequest& request) override;
 };
