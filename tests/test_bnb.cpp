@@ -475,6 +475,36 @@ TEST(Bnb, ProvenPlansDoNotDependOnTheThreadCount) {
   }
 }
 
+TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
+  // The first beam (early beams off: theirs is a time budget) after the Lagrangian stage, its
+  // levels' plans split between the threads: the nodes it counts and the best plan it completes
+  // are the same for 1, 2 and 4 threads, on first steps of 8x8-12x12 grids with 14-24 spare
+  // moves. A width of 3, so that the width decides which plans go on.
+  int completed = 0;
+  for (const auto& [n, spare] : {std::pair{8, 14}, {9, 16}, {10, 18}, {10, 22}, {12, 20}, {12, 24}}) {
+    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
+    const auto step = first_step({n, 2 * n - 3 + spare});
+    std::int64_t nodes = 0;
+    double best = 0;
+    for (int threads : {1, 2, 4}) {
+      BnbPlanner bnb({.warmup_nodes = 0, .warmup_per_edge = 0, .beam_width = 3, .early_beams = false});
+      PlanRequest req = step->request(120);
+      req.threads = threads;
+      ASSERT_EQ(bnb.solve(req).status, PlanStatus::optimal);
+      EXPECT_GT(bnb.beams_nodes(), 0);
+      if (threads == 1) {
+        nodes = bnb.beams_nodes();
+        best = bnb.beams_best();
+        completed += best > -std::numeric_limits<double>::infinity();
+      } else {
+        EXPECT_EQ(bnb.beams_nodes(), nodes) << threads << " threads";
+        EXPECT_EQ(bnb.beams_best(), best) << threads << " threads";
+      }
+    }
+  }
+  EXPECT_GE(completed, 1);
+}
+
 TEST(Bnb, PlansProvenByTheParallelPlainSearchDoNotDependOnTheThreadCount) {
   // The plain search on every thread (as on large DAGs), then the plan picked: optimum and plan
   // are the same for 1, 2 and 4 threads, and the optimum is brute force's.

@@ -673,8 +673,8 @@ class ParallelPasses {
   // search nodes. Partial plans are kept as parent links and replayed onto each thread's exact
   // coverage. A level's plans are split in order between the threads, and pruned against the
   // incumbent of the level's start (and again after it), so the beam does not depend on the
-  // thread count.
-  void beam(std::size_t width) {
+  // thread count. Returns the best J of the plans it completed (-inf if none).
+  double beam(std::size_t width) {
     struct Entry {
       ProductNode node;
       int slot;
@@ -721,6 +721,9 @@ class ParallelPasses {
         const std::int32_t index = level[k];
         trail.clear();
         for (std::int32_t j = index; pool[j].parent >= 0; j = pool[j].parent) trail.push_back(pool[j].node);
+        // The running sums are restored after each plan, not undone: undoing leaves rounding
+        // that depends on which plans this thread replayed before, and so would the bounds.
+        const double ordinary_left = w.ordinary_left, unreached_nu = w.unreached_nu;
         for (auto it = trail.rbegin(); it != trail.rend(); ++it) w.apply(w.dag.cell(*it));
         const Entry from = pool[index];
         for (ProductNode v : w.dag.successors(from.node)) {
@@ -737,11 +740,15 @@ class ParallelPasses {
           if (w.improves(b)) found[i].push_back({b, child});
         }
         for (const ProductNode v : trail) w.undo(w.dag.cell(v));
+        w.ordinary_left = ordinary_left;
+        w.unreached_nu = unreached_nu;
       }
     };
     // Between levels, on one thread: the plans completed, then the next level.
+    double completed = kNegInf;
     const auto next_level = [&]() {
       for (const Goal& g : goals) {
+        completed = std::max(completed, g.J);
         if (g.J <= main_.best) continue;
         main_.best = g.J;
         main_.best_path.assign(1, g.node);
@@ -781,6 +788,7 @@ class ParallelPasses {
     main_.node_limit = main_limit;
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
+    return completed;
   }
 
   // Nodes of the passes, and of their busiest threads (summed over the passes).
@@ -874,6 +882,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
+  beams_best_ = kNegInf;
+  beams_nodes_ = 0;
   const bool built = bnb_bound::build(request, tables_, deadline);
   if (!built) {
     PlanResult result = untimely_result(request, tables_.coverage);
@@ -955,7 +965,9 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.dive(request.source, kNoSlot, J0);
     const auto beam = [&](std::size_t width) {
       ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
-      parallel.beam(width);
+      const std::int64_t before = search.nodes;
+      beams_best_ = std::max(beams_best_, parallel.beam(width));
+      beams_nodes_ += search.nodes - before;
       parallel_nodes += parallel.parallel;
       longest_nodes += parallel.longest;
     };

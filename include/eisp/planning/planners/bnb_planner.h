@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -56,6 +57,11 @@ class BnbPlanner final : public Planner {
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
   // every node cost the same (a measure that does not depend on what else the machine runs).
   std::int64_t critical_path_nodes() const { return critical_nodes_; }
+  // What the beams of the last solve did (the first beam and the early ones): the search nodes
+  // they counted, and the best J of the plans they completed (-inf if none). Neither depends on
+  // the thread count unless a limit stopped a beam.
+  std::int64_t beams_nodes() const { return beams_nodes_; }
+  double beams_best() const { return beams_best_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
   static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
@@ -130,6 +136,8 @@ class BnbPlanner final : public Planner {
   std::vector<SearchState> workers_;  // the other threads' states, kept between steps
   std::vector<double> last_nu_;       // the multipliers the last Lagrangian stage ended with
   std::int64_t critical_nodes_ = 0;
+  std::int64_t beams_nodes_ = 0;
+  double beams_best_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace eisp
