@@ -640,12 +640,7 @@ class ParallelPasses {
     const std::int64_t base = main_.nodes;
     std::atomic<std::size_t> next = 0;
     const auto work = [&](Search& w) {
-      w.shared = &shared;
-      w.floor = main_.floor;
-      w.best = main_.best;
-      w.nodes = w.flushed = 0;
-      w.node_limit = main_.node_limit - base;
-      w.stopped = false;
+      join(w, shared, base);
       w.open_bound = kNegInf;
       for (std::size_t k; (k = next++) < items_.size();) {
         if (w.stopped)
@@ -653,9 +648,8 @@ class ParallelPasses {
         else if (w.improves(items_[k].bound))
           w.search_item(items_[k]);
       }
-      shared.nodes += w.nodes - w.flushed;
+      leave(w, shared);
       w.s.seen.next_generation();
-      w.shared = nullptr;
     };
     run(work, base, shared.nodes);
     main_.stopped = shared.stop.load();
@@ -699,16 +693,7 @@ class ParallelPasses {
     Shared shared;
     shared.best = main_.best;
     const std::int64_t base = main_.nodes, main_limit = main_.node_limit;
-    for (std::size_t i = 0; i < threads; ++i) {
-      Search& w = search_of(i);
-      w.shared = &shared;
-      w.deadline = main_.deadline;
-      w.floor = main_.floor;
-      w.best = main_.best;
-      w.nodes = w.flushed = 0;
-      w.node_limit = main_.node_limit - base;
-      w.stopped = false;
-    }
+    for (std::size_t i = 0; i < threads; ++i) join(search_of(i), shared, base);
     const auto expand = [&](std::size_t i) {
       Search& w = search_of(i);
       std::vector<ProductNode> trail;
@@ -774,18 +759,8 @@ class ParallelPasses {
       return !level.empty();
     };
     in_lockstep(threads, expand, next_level);
-    std::int64_t most = 0;
-    for (std::size_t i = 0; i < threads; ++i) {
-      Search& w = search_of(i);
-      shared.nodes += w.nodes - w.flushed;
-      most = std::max(most, w.nodes);
-      w.shared = nullptr;
-      w.best = main_.best;
-    }
-    longest += most;
-    parallel += shared.nodes.load();
-    main_.nodes = base + shared.nodes.load();
-    main_.node_limit = main_limit;
+    for (std::size_t i = 0; i < threads; ++i) leave(search_of(i), shared);
+    tally(base, main_limit, shared.nodes.load());
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
     return completed;
@@ -808,12 +783,32 @@ class ParallelPasses {
       for (Search& w : others_) pool.emplace_back([&] { work(w); });
       work(main_);
     }
+    tally(base, main_limit, explored.load());
+  }
+  // Counts a run's nodes (`explored` in all, main's count at its start `base`) into main and the
+  // totals, and restores main's node limit, which the run changed.
+  void tally(std::int64_t base, std::int64_t main_limit, std::int64_t explored) {
     main_.node_limit = main_limit;
     std::int64_t most = main_.nodes;  // the calling thread's nodes of this run
     for (const Search& w : others_) most = std::max(most, w.nodes);
     longest += most;
-    parallel += explored.load();
-    main_.nodes = base + explored.load();
+    parallel += explored;
+    main_.nodes = base + explored;
+  }
+  // A search (main or another) joins a run against `shared`: main's floor and incumbent, and
+  // the nodes left of main's budget (main's count at the run's start `base`). leave adds the
+  // nodes it has not yet added to the shared count.
+  void join(Search& w, Shared& shared, std::int64_t base) const {
+    w.shared = &shared;
+    w.floor = main_.floor;
+    w.best = main_.best;
+    w.nodes = w.flushed = 0;
+    w.node_limit = main_.node_limit - base;
+    w.stopped = false;
+  }
+  static void leave(Search& w, Shared& shared) {
+    shared.nodes += w.nodes - w.flushed;
+    w.shared = nullptr;
   }
 
   Search& main_;
