@@ -655,10 +655,9 @@ class ParallelPasses {
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
     for (const Search& w : others_) main_.open_bound = std::max(main_.open_bound, w.open_bound);
-    if (shared.best.load() > main_.best) {
-      main_.best = shared.best.load();
-      main_.best_path = std::move(shared.best_path);
-    }
+    // The shared incumbent, whoever found it: main's record() raises main_.best, not its path.
+    main_.best = shared.best.load();
+    main_.best_path = std::move(shared.best_path);
   }
 
   // Beam search from the root (applied in main, J0 its coverage): level by level, the `width`
@@ -877,7 +876,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
-  beams_best_ = kNegInf;
+  beams_best_ = search_best_ = kNegInf;
   beams_nodes_ = 0;
   const bool built = bnb_bound::build(request, tables_, deadline);
   if (!built) {
@@ -991,6 +990,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (!search.stopped) pick();
   }
   critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
+  search_best_ = search.best;
   search.undo(dag.cell(request.source));
 
   PlanResult result;

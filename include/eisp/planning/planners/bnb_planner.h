@@ -62,6 +62,9 @@ class BnbPlanner final : public Planner {
   // the thread count unless a limit stopped a beam.
   std::int64_t beams_nodes() const { return beams_nodes_; }
   double beams_best() const { return beams_best_; }
+  // The J the last solve's search ended with as its incumbent: its result's objective (up to
+  // rounding), whichever thread found the plan.
+  double search_best() const { return search_best_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
   static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
@@ -138,6 +141,7 @@ class BnbPlanner final : public Planner {
   std::int64_t critical_nodes_ = 0;
   std::int64_t beams_nodes_ = 0;
   double beams_best_ = -std::numeric_limits<double>::infinity();
+  double search_best_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace eisp
