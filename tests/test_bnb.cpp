@@ -505,14 +505,15 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
   EXPECT_GE(completed, 1);
 }
 
-TEST(Bnb, ALimitedParallelStepReturnsTheBestPlanItsThreadsFound) {
-  // Steps stopped by a node limit in the parallel passes, on 2 and 4 threads: the plan returned
-  // is the incumbent the search ended with, also when the calling thread found it (it used to
-  // raise its J but return the plan before: 10x10 first steps with 22-28 spare moves).
+TEST(Bnb, ALimitedStepReturnsTheBestPlanItsSearchFound) {
+  // Steps stopped by a node limit in the passes after the Lagrangian stage, on 1, 2 and 4
+  // threads: the plan returned is the incumbent the search ended with, also when the calling
+  // thread found it (it used to raise its J but return the plan from before the pass, on any
+  // thread count: 10x10 first steps with 22-28 spare moves).
   int limited = 0;
   for (int spare : {22, 24, 26, 28}) {
     const auto step = first_step({10, 17 + spare});
-    for (int threads : {2, 4})
+    for (int threads : {1, 2, 4})
       for (std::int64_t limit : {30'000, 60'000, 120'000, 240'000}) {
         SCOPED_TRACE("spare " + std::to_string(spare) + ", " + std::to_string(threads) + " threads, node limit " +
                      std::to_string(limit));
@@ -526,7 +527,7 @@ TEST(Bnb, ALimitedParallelStepReturnsTheBestPlanItsThreadsFound) {
         limited += r.status == PlanStatus::node_limit;
       }
   }
-  EXPECT_GE(limited, 16);
+  EXPECT_GE(limited, 24);
 }
 
 TEST(Bnb, PlansProvenByTheParallelPlainSearchDoNotDependOnTheThreadCount) {

@@ -655,7 +655,8 @@ class ParallelPasses {
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
     for (const Search& w : others_) main_.open_bound = std::max(main_.open_bound, w.open_bound);
-    // The shared incumbent, whoever found it: main's record() raises main_.best, not its path.
+    // The shared incumbent, whoever found it (main's record() raises main_.best, not its path,
+    // so a test of shared.best > main_.best would keep main's older plan).
     main_.best = shared.best.load();
     main_.best_path = std::move(shared.best_path);
   }

@@ -62,7 +62,7 @@ class BnbPlanner final : public Planner {
   // the thread count unless a limit stopped a beam.
   std::int64_t beams_nodes() const { return beams_nodes_; }
   double beams_best() const { return beams_best_; }
-  // The J the last solve's search ended with as its incumbent: its result's objective (up to
+  // The J of the incumbent the last solve's search ended with: its result's objective (up to
   // rounding), whichever thread found the plan.
   double search_best() const { return search_best_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
