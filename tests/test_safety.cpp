@@ -3,6 +3,7 @@
 // stopped, and a whole mission under such limits reaches the goal without running out of energy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -14,6 +15,7 @@
 #include "eisp/planning/coverage.h"
 #include "eisp/planning/energy_split.h"
 #include "eisp/planning/planner.h"
+#include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/world/mission.h"
 #include "test_support.h"
 
@@ -193,7 +195,7 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   auto planner = make_planner(GetParam().backend);
   const auto to_goal = scenario.grid.least_energy_to(scenario.goal);
   Mission mission(scenario);
-  int steps = 0;
+  int steps = 0, checked = 0;
   for (double limit : {0.1, 0.05, 0.2, 0.05, 0.1, 0.05}) {
     mission.arrive();
     if (steps == 0) {
@@ -216,9 +218,18 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
     const PlanResult plan = planner->solve(request);
     test::expect_valid_plan(request, plan);
     EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5) << to_string(plan.status);
+    // bnb returns the incumbent its search ended with (when its tables were built in time).
+    if (const auto* bnb = dynamic_cast<const BnbPlanner*>(planner.get()); bnb && std::isfinite(bnb->search_best())) {
+      EXPECT_NEAR(plan.objective, bnb->search_best(), 1e-9 * std::max(1.0, plan.objective));
+      ++checked;
+    }
     mission.advance(plan);
     EXPECT_GE(mission.motion_energy_left(), to_goal[mission.cell()]);
     ++steps;
+  }
+  // Not vacuous: bnb built its tables in time on most of the steps (all 6 on the 2-core VM).
+  if (GetParam().backend == "bnb") {
+    EXPECT_GE(checked, 2);
   }
 }
 
