@@ -212,11 +212,12 @@ bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock:
   const BnbPlanner::Tables::Credits& lists = t.credits();
   const std::size_t moves = lists.first.size() - 1;
   t.move_gain.resize(moves);
+  std::vector<double> net(t.delta.size());  // per level: Delta - nu (one read per credit, not two)
+  for (std::size_t i = 0; i < net.size(); ++i) net[i] = t.delta[i] - t.nu[i];
   for (std::size_t i = 0; i < moves; ++i) {
     if ((i & 16383) == 0 && Clock::now() > deadline) return false;
     double gain = 0;
-    for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k)
-      gain += t.delta[lists.level[k]] - t.nu[lists.level[k]];
+    for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k) gain += net[lists.level[k]];
     t.move_gain[i] = gain;
   }
   return true;
@@ -239,7 +240,7 @@ static_assert(kLongSlots == 85 && long_slots_unrolled());
 // from v to a goal node, per slot, from its successors' (which have higher indices). Slots is
 // 5 or 85 (loops the compiler unrolls), or 0: another count, read from the tables.
 template <int Slots>
-void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
+[[gnu::always_inline]] inline void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
   const int slots = Slots > 0 ? Slots : t.slots;
   double* out = &t.to_go[static_cast<std::size_t>(v) * slots];
   std::fill(out, out + slots, 0.0);
@@ -272,8 +273,11 @@ void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
   }
 }
 
-// The DP over the nodes [first, last), from the last down.
-void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
+// The DP over the nodes [first, last), from the last down. Compiled for AVX-512 and AVX2 too
+// (picked at load time by the processor): the 85-slot DP runs 1.6-1.9x faster with AVX-512
+// than with the SSE2 of the default x86-64 target (docs/benchmarks.md).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t,
+                                                                   ProductNode first, ProductNode last) {
   if (t.slots == kSlots)
     for (ProductNode v = last - 1; v >= first; --v) to_go_of<kSlots>(dag, t, v);
   else if (t.slots == kLongSlots)

@@ -674,6 +674,7 @@ class ParallelPasses {
       int slot;
       std::int32_t parent;
       double J;
+      double left, nu;  // the running sums after its path (Search::ordinary_left, unreached_nu)
     };
     struct Candidate {
       double bound;
@@ -686,7 +687,7 @@ class ParallelPasses {
     };
     const std::size_t threads = others_.size() + 1;
     const auto search_of = [&](std::size_t i) -> Search& { return i == 0 ? main_ : others_[i - 1]; };
-    std::vector<Entry> pool{{source_, kNoSlot, -1, J0_}};
+    std::vector<Entry> pool{{source_, kNoSlot, -1, J0_, main_.ordinary_left, main_.unreached_nu}};
     std::vector<std::int32_t> level{0};
     std::vector<std::vector<Candidate>> found(threads);
     std::vector<Goal> goals(threads);
@@ -694,29 +695,43 @@ class ParallelPasses {
     shared.best = main_.best;
     const std::int64_t base = main_.nodes, main_limit = main_.node_limit;
     for (std::size_t i = 0; i < threads; ++i) join(search_of(i), shared, base);
+    // A thread goes from one partial plan of its part of the level to the next by undoing the
+    // moves after their last common one and applying the next plan's (the level is in the order
+    // of a depth-first walk of the plans' tree, so neighbours share most of their moves).
     const auto expand = [&](std::size_t i) {
       Search& w = search_of(i);
-      std::vector<ProductNode> trail;
+      std::vector<std::int32_t> trail, next;  // the plans applied now and the next, leaf first
       found[i].clear();
       goals[i] = Goal{};
+      const double ordinary_left = w.ordinary_left, unreached_nu = w.unreached_nu;
       const std::size_t n = level.size();
       for (std::size_t k = n * i / threads; k < n * (i + 1) / threads && !w.stopped; ++k) {
-        if (Clock::now() > w.deadline) w.stop(PlanStatus::time_limit);  // replaying a long trail takes time
+        if (Clock::now() > w.deadline) w.stop(PlanStatus::time_limit);
         if (w.stopped) break;
         const std::int32_t index = level[k];
-        trail.clear();
-        for (std::int32_t j = index; pool[j].parent >= 0; j = pool[j].parent) trail.push_back(pool[j].node);
-        // The running sums are restored after each plan, not undone: undoing leaves rounding
-        // that depends on which plans this thread replayed before, and so would the bounds.
-        const double ordinary_left = w.ordinary_left, unreached_nu = w.unreached_nu;
-        for (auto it = trail.rbegin(); it != trail.rend(); ++it) w.apply(w.dag.cell(*it));
+        next.clear();
+        std::size_t keep = trail.size();  // trail[keep - 1 ..] are ancestors shared with index
+        std::int32_t j = index;
+        for (; pool[j].parent >= 0 && (keep == 0 || trail[trail.size() - keep] != j); j = pool[j].parent) {
+          next.push_back(j);
+          if (keep > 0) --keep;
+        }
+        for (std::size_t a = 0; a + keep < trail.size(); ++a) w.undo(w.dag.cell(pool[trail[a]].node));
+        trail.erase(trail.begin(), trail.end() - static_cast<std::ptrdiff_t>(keep));
+        for (auto it = next.rbegin(); it != next.rend(); ++it) w.apply(w.dag.cell(pool[*it].node));
+        trail.insert(trail.begin(), next.begin(), next.end());
+        // The running sums of the plan's own (apply and undo leave rounding in them that depends
+        // on the plans this thread walked before, and so would the bounds).
         const Entry from = pool[index];
+        w.ordinary_left = from.left;
+        w.unreached_nu = from.nu;
         for (ProductNode v : w.dag.successors(from.node)) {
           if (!w.count_node()) break;
           const CellId z = w.dag.cell(v);
           const int m = w.t.next(move_direction(w.dag.cell(from.node), z, w.t.cols), from.slot);
           double ordinary = 0, nu_taken = 0;
-          const Entry child{v, m, index, from.J + w.gain_of(z, ordinary, nu_taken)};
+          const double gain = w.gain_of(z, ordinary, nu_taken);
+          const Entry child{v, m, index, from.J + gain, from.left - ordinary, from.nu - nu_taken};
           if (w.dag.is_goal(v)) {
             if (child.J > goals[i].J) goals[i] = {child.J, index, v};
             continue;
@@ -724,10 +739,10 @@ class ParallelPasses {
           const double b = w.bound_after(v, m, child.J, ordinary, nu_taken);
           if (w.improves(b)) found[i].push_back({b, child});
         }
-        for (const ProductNode v : trail) w.undo(w.dag.cell(v));
-        w.ordinary_left = ordinary_left;
-        w.unreached_nu = unreached_nu;
       }
+      for (const std::int32_t a : trail) w.undo(w.dag.cell(pool[a].node));
+      w.ordinary_left = ordinary_left;
+      w.unreached_nu = unreached_nu;
     };
     // Between levels, on one thread: the plans completed, then the next level.
     double completed = kNegInf;
@@ -752,6 +767,11 @@ class ParallelPasses {
                          [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
         candidates.resize(width);
       }
+      // In the order of a depth-first walk of the plans' tree (the last level is in it): by parent,
+      // then node (a parent's successors are distinct nodes), whatever the thread count.
+      std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+        return a.entry.parent != b.entry.parent ? a.entry.parent < b.entry.parent : a.entry.node < b.entry.node;
+      });
       for (const Candidate& c : candidates) {
         level.push_back(static_cast<std::int32_t>(pool.size()));
         pool.push_back(c.entry);
