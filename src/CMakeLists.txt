@@ -21,6 +21,7 @@ add_library(eisp
   planning/planners/milp_planner.cpp
   planning/planners/bnb_planner.cpp
   planning/planners/bnb_bound.cpp
+  planning/planners/huge_pages.cpp
   planning/planners/bnb_runtime_instances.cpp
   world/world.cpp
   world/sensor.cpp

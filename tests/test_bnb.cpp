@@ -14,6 +14,7 @@
 #include "eisp/planning/planners/bnb_runtime_instances.h"
 #include "eisp/planning/planners/bnb_seen_table.h"
 #include "eisp/planning/planners/brute_force_planner.h"
+#include "eisp/planning/planners/huge_pages.h"
 #include "eisp/planning/planners/milp_planner.h"
 #include "eisp/world/mission.h"
 #include "test_support.h"
@@ -332,6 +333,45 @@ TEST(BnbBound, AMemoryOfFourCreditsNoLevelThePathHadFourMovesBefore) {
   EXPECT_EQ(credited(2, 1, inst.grid.id(2, 3), 1), 1);
   EXPECT_EQ(credited(4, slot4, inst.grid.id(2, 3), 1), 1);
   EXPECT_EQ(credited(2, 1, inst.grid.id(2, 1), 1), 0);  // q: at 1 from z, at 1 from p already
+}
+
+TEST(BnbBound, MemoryFourCreditsBuiltOnAThreadOfTheirOwnAreThoseBuiltInLine) {
+  const auto step = first_step(RuntimeCase::with_spare(6, 10));
+  PlanRequest request = step->request(600);
+  BnbPlanner::Tables inline_tables, early;
+  bnb_bound::build(request, inline_tables);
+  ASSERT_TRUE(bnb_bound::lengthen_memory(request, inline_tables, 1e6));
+  early.threads = 2;
+  bnb_bound::build(request, early);
+  {
+    std::jthread lists = bnb_bound::prepare_long_memory(request, early, 1e6);
+    ASSERT_TRUE(lists.joinable());
+  }
+  EXPECT_EQ(early.credit_lists[1].first, inline_tables.credit_lists[1].first);
+  EXPECT_EQ(early.credit_lists[1].level, inline_tables.credit_lists[1].level);
+  EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e6).joinable());  // kept: nothing to build
+  ASSERT_TRUE(bnb_bound::lengthen_memory(request, early, 1e6));
+  EXPECT_EQ(bnb_bound::root_bound(request, early), bnb_bound::root_bound(request, inline_tables));
+  early.threads = 1;
+  early.credit_lists[1] = {};
+  EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e6).joinable());  // one thread: in line
+  early.threads = 2;
+  EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e-6).joinable());  // too large
+}
+
+TEST(HugePages, LargeBlocksAreAlignedToAHugePageAndEveryBlockIsUsable) {
+  for (const std::size_t bytes : {std::size_t{0}, std::size_t{24}, kHugePageMin - 8, kHugePageMin, 5 * kHugePage + 3}) {
+    auto* p = static_cast<unsigned char*>(allocate_pages(bytes));
+    ASSERT_NE(p, nullptr);
+    if (bytes >= kHugePageMin) {
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % kHugePage, 0u) << bytes;
+    }
+    for (std::size_t i = 0; i < bytes; i += 4096) p[i] = static_cast<unsigned char>(i);
+    if (bytes > 0) p[bytes - 1] = 7;
+    release_pages(p);
+  }
+  std::vector<double, HugePageAllocator<double>> v(kHugePage / sizeof(double), 1.5);
+  EXPECT_EQ(v.back(), 1.5);
 }
 
 TEST(BnbBound, AMemoryOfFourBoundsNoHigherAndStaysAboveTheOptimum) {

@@ -181,30 +181,41 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
 // The levels each move credits (for the memory of t.slots), as indices c * (D + 1) + d. They
 // depend on the grid and D only, so they are kept while those stay the same (between the steps
 // of a mission).
-bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
-  const Grid& grid = *request.grid;
+// What credit lists are built for: the free cells and the columns.
+std::vector<std::uint8_t> credits_key(const Grid& grid) {
   std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
   for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
   for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
-  BnbPlanner::Tables::Credits& lists = t.credits();
-  if (key == lists.built_for && lists.D == t.D) return true;
+  return key;
+}
+
+// `lists` are those of `slots` slots (t.credits() of a memory's tables, or the memory-4 lists
+// built on a thread of their own: prepare_long_memory); D is the request's.
+bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Credits& lists,
+                   Clock::time_point deadline) {
+  const Grid& grid = *request.grid;
+  const int D = request.D;
+  std::vector<std::uint8_t> key = credits_key(grid);
+  if (key == lists.built_for && lists.D == D) return true;
   lists.built_for.clear();  // the lists are incomplete until the end
   lists.first.assign(1, 0);
   lists.level.clear();
   for (CellId z = 0; z < grid.size(); ++z) {
     if ((z & 255) == 0 && Clock::now() > deadline) return false;
     for (int m = 0; m < 4; ++m)
-      for (int s = 0; s < t.slots; ++s) {
+      for (int s = 0; s < slots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
-          for_each_credit(grid, t.D, z, m, s, [&](CellId c, int d) {
-            lists.level.push_back(static_cast<std::int32_t>(c * (t.D + 1) + d));
-          });
+          for_each_credit(grid, D, z, m, s,
+                          [&](CellId c, int d) { lists.level.push_back(static_cast<std::int32_t>(c * (D + 1) + d)); });
         lists.first.push_back(static_cast<std::int32_t>(lists.level.size()));
       }
   }
   lists.built_for = std::move(key);
-  lists.D = t.D;
+  lists.D = D;
   return true;
+}
+bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
+  return build_credits(request, t.slots, t.credits(), deadline);
 }
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
@@ -326,7 +337,7 @@ bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_
   const auto start = Clock::now();
   const std::size_t size = static_cast<std::size_t>(dag.node_count()) * t.slots;
   if (t.to_go_size < size) {
-    t.to_go.reset(new double[size]);
+    t.to_go.reset(static_cast<double*>(allocate_pages(size * sizeof(double))));
     t.to_go_size = size;
   }
   bool done = true;
@@ -408,18 +419,37 @@ void set_memory(BnbPlanner::Tables& t, int memory) {
 
 }  // namespace
 
-bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb, Clock::time_point deadline) {
-  // Measured on 10x10-24x24 steps: the DP at memory 4 takes 10-12x the time of memory 2's.
-  constexpr double kDpRatio = 12;
-  constexpr double kDpsAhead = 4;  // the switch, and time for a few DP solves after it
-  constexpr int kLong = 4;
-  // Its tables: the DP's, and the credit lists, about 17x memory 2's (85 slots for 5, each
-  // crediting fewer levels).
+namespace {
+
+constexpr int kLong = 4;
+
+// Whether the tables of a memory of four fit in max_mb: the DP's, and the credit lists, about 17x
+// memory 2's (85 slots for 5, each crediting fewer levels).
+bool long_memory_fits(const PlanRequest& request, const BnbPlanner::Tables& t, double max_mb) {
   const double nodes = request.dag->node_count() - request.source;
   const double bytes = nodes * slot_count(kLong) * sizeof(double) +
                        17.0 * static_cast<double>(t.credit_lists[0].level.size() + t.credit_lists[0].first.size()) *
                            sizeof(std::int32_t);
-  if (t.slots != kSlots || bytes > max_mb * (1 << 20)) return false;
+  return bytes <= max_mb * (1 << 20);
+}
+
+}  // namespace
+
+std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
+                                 Clock::time_point deadline) {
+  const BnbPlanner::Tables::Credits& kept = t.credit_lists[1];
+  if (t.threads < 2 || (kept.D == request.D && kept.built_for == credits_key(*request.grid)) ||
+      !long_memory_fits(request, t, max_mb))
+    return {};
+  return std::jthread(
+      [&request, &lists = t.credit_lists[1], deadline] { build_credits(request, slot_count(kLong), lists, deadline); });
+}
+
+bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb, Clock::time_point deadline) {
+  // Measured on 10x10-24x24 steps: the DP at memory 4 takes 10-12x the time of memory 2's.
+  constexpr double kDpRatio = 12;
+  constexpr double kDpsAhead = 4;  // the switch, and time for a few DP solves after it
+  if (t.slots != kSlots || !long_memory_fits(request, t, max_mb)) return false;
   if (Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(kDpRatio * kDpsAhead * t.dp_seconds)) >
       deadline)

@@ -966,9 +966,15 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       search.offer_from_root(plan);
       return search.best - J0;
     };
+    // The first such step of a mission builds the memory-4 credit lists on another thread
+    // meanwhile (the descent at memory 2 reads none of them).
+    std::jthread long_credits;
+    if (settings_.credit_memory >= 4)
+      long_credits = bnb_bound::prepare_long_memory(request, tables_, settings_.long_memory_max_mb, search.deadline);
     bnb_bound::tighten(request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline, offer,
                        settings_.warm_multipliers ? std::span<const double>(last_nu_) : std::span<const double>());
     if (settings_.warm_multipliers) last_nu_ = tables_.nu;
+    if (long_credits.joinable()) long_credits.join();
     // Then credits with a longer memory, the descent going on from the multipliers found (with
     // a shorter first step: they are close to their best already).
     if (settings_.credit_memory >= 4 &&

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <span>
+#include <thread>
 
 #include "eisp/planning/planners/bnb_planner.h"
 
@@ -71,6 +72,14 @@ using Clock = std::chrono::steady_clock;
 // DP runs on t.threads threads when the DAG is large. Returns false, the tables unusable, when
 // `deadline` passed before they were done.
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
+
+// On a thread of its own, when the tables have more than one thread and the memory-4 credit
+// lists are not kept from an earlier step (they depend on the grid and D only) and would fit in
+// max_mb: builds those lists, for lengthen_memory to find done. The caller goes on at memory 2,
+// which reads none of them, and joins the thread (or lets it end) before lengthen_memory.
+// Returns the thread, or none when there is nothing to build.
+std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
+                                 Clock::time_point deadline = Clock::time_point::max());
 
 // Moves the tables (at memory 2) to credits with a memory of 4, the multipliers kept (the bound
 // can only go down). False, the tables left at memory 2, when the DP table would take more than

@@ -11,6 +11,7 @@
 #include "eisp/planning/coverage.h"
 #include "eisp/planning/planner.h"
 #include "eisp/planning/planners/bnb_seen_table.h"
+#include "eisp/planning/planners/huge_pages.h"
 
 namespace eisp {
 
@@ -118,7 +119,7 @@ class BnbPlanner final : public Planner {
     std::vector<double> move_gain;  // [(z * 4 + m) * slots + s]: a move's credits less their nu
     // [node * slots + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
     // the first touch of its pages is part of the DP, which watches the clock)
-    std::unique_ptr<double[]> to_go;
+    std::unique_ptr<double[], HugePageDeleter<double>> to_go;  // (in huge pages: huge_pages.h)
     std::size_t to_go_size = 0;
     double dp_seconds = 0;  // how long the last DP over to_go took
     // The few high-reward cells: their Lagrange shares and capacity count only while they are

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <vector>
 
+#include "eisp/planning/planners/huge_pages.h"
+
 namespace eisp {
 
 class BnbSeenTable {
@@ -101,8 +103,9 @@ class BnbSeenTable {
   std::size_t mask_ = 0;
   std::size_t used_ = 0;
   std::uint64_t generation_ = 1;
-  std::vector<std::uint64_t> data_;
-  std::vector<std::uint64_t> spare_;
+  // In huge pages: the look-ups jump across megabytes, and the table is faulted in as it grows.
+  std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> data_;
+  std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> spare_;
 };
 
 }  // namespace eisp
