@@ -288,29 +288,47 @@ void print_mission(const char* world, const std::string& backend, double limit, 
   std::fflush(stdout);
 }
 
-// One first step with 1 and 2 threads in the same run (and CBC on it, capped).
+// One first step with 1 and 2 threads in the same run, each on a new planner (a cold solve, as
+// a mission's first step is): pairs in turn, up to three while the pairs so far took under 5 s,
+// the median wall of each count shown (the VM's speed drifts within a minute). Nodes, CPU and
+// the busiest thread are of the first pair.
 void threads_row(const RuntimeCase& c, const BenchArgs& args) {
+  constexpr int kMaxPairs = 3;
+  constexpr double kPairsMs = 5000;
   const auto step = first_step(c);
   PlanResult r[2];
   double cpu[2];
   std::int64_t longest[2];
-  for (int k = 0; k < 2; ++k) {
-    BnbPlanner bnb;
-    PlanRequest request = step->request(args.bnb_time_limit);
-    request.threads = k + 1;
-    const double cpu0 = cpu_seconds();
-    r[k] = bnb.solve(request);
-    cpu[k] = 1000 * (cpu_seconds() - cpu0);
-    longest[k] = bnb.critical_path_nodes();
-  }
-  const bool same = r[0].proven_optimal() && r[1].proven_optimal() && r[0].path == r[1].path;
-  std::printf("| %s | %d | %.1f | %.1f | %.1f | %lld | %lld | %lld | %.2f | %.2f | %s / %s | %.6f | %.6f | %s |\n",
-              c.label().c_str(), c.spare(), r[0].solve_ms, r[1].solve_ms, cpu[1],
-              static_cast<long long>(r[0].nodes_explored), static_cast<long long>(r[1].nodes_explored),
-              static_cast<long long>(longest[1]), r[0].solve_ms / std::max(r[1].solve_ms, 1e-3),
-              static_cast<double>(r[0].nodes_explored) / static_cast<double>(std::max<std::int64_t>(longest[1], 1)),
-              std::string(to_string(r[0].status)).c_str(), std::string(to_string(r[1].status)).c_str(), r[0].objective,
-              r[1].objective, same ? "yes" : "no");
+  std::vector<double> wall[2];
+  double spent = 0;
+  bool same = true;
+  for (int pair = 0; pair < kMaxPairs && (pair == 0 || spent < kPairsMs); ++pair)
+    for (int k = 0; k < 2; ++k) {
+      BnbPlanner bnb;
+      PlanRequest request = step->request(args.bnb_time_limit);
+      request.threads = k + 1;
+      const double cpu0 = cpu_seconds();
+      const PlanResult result = bnb.solve(request);
+      wall[k].push_back(result.solve_ms);
+      spent += result.solve_ms;
+      if (pair > 0) {
+        same = same && result.proven_optimal() == r[k].proven_optimal() &&
+               (!result.proven_optimal() || result.path == r[k].path);
+        continue;
+      }
+      cpu[k] = 1000 * (cpu_seconds() - cpu0);
+      longest[k] = bnb.critical_path_nodes();
+      r[k] = result;
+    }
+  same = same && r[0].proven_optimal() && r[1].proven_optimal() && r[0].path == r[1].path;
+  const double wall1 = median(wall[0]), wall2 = median(wall[1]);
+  std::printf(
+      "| %s | %d | %zu | %.1f | %.1f | %.1f | %lld | %lld | %lld | %.2f | %.2f | %s / %s | %.6f | %.6f | %s |\n",
+      c.label().c_str(), c.spare(), wall[0].size(), wall1, wall2, cpu[1], static_cast<long long>(r[0].nodes_explored),
+      static_cast<long long>(r[1].nodes_explored), static_cast<long long>(longest[1]), wall1 / std::max(wall2, 1e-3),
+      static_cast<double>(r[0].nodes_explored) / static_cast<double>(std::max<std::int64_t>(longest[1], 1)),
+      std::string(to_string(r[0].status)).c_str(), std::string(to_string(r[1].status)).c_str(), r[0].objective,
+      r[1].objective, same ? "yes" : "no");
   std::fflush(stdout);
 }
 
@@ -449,11 +467,13 @@ void bench_large(const BenchArgs& args) {
               std::thread::hardware_concurrency());
   std::printf(
       "## Threads: hard first steps, bnb with 1 and 2 threads in the same run (limit %g s)\n\n"
-      "speed-up = wall(1) / wall(2); balance = nodes(1) / nodes on the busiest thread of the 2-thread run (the "
-      "speed-up if every node cost the same, whatever else the machine runs)\n\n"
-      "| grid | spare | wall ms 1 thread | wall ms 2 threads | CPU ms 2 threads | nodes 1 | nodes 2 | busiest thread "
-      "| speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      "Each solve on a new planner; pairs (1 then 2 threads) in turn, up to 3 while they took under 5 s. "
+      "speed-up = median wall(1) / median wall(2); balance = nodes(1) / nodes on the busiest thread of the "
+      "2-thread run (the speed-up if every node cost the same, whatever else the machine runs); nodes, CPU and "
+      "status of the first pair; same plan: every proven solve returned the same plan\n\n"
+      "| grid | spare | pairs | wall ms 1 thread | wall ms 2 threads | CPU ms 2 threads | nodes 1 | nodes 2 | busiest "
+      "thread | speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       args.bnb_time_limit);
   for (const auto& c : spare_cases(args.quick, {{10, 26}, {10, 30}, {20, 40}, {20, 50}})) threads_row(c, args);
   std::printf("\n");
