@@ -178,25 +178,27 @@ double level_delta(const BnbPlanner::Tables& t, CellId c, int d) {
   return t.weight[base + d] - (d < t.D ? t.weight[base + d + 1] : 0.0);
 }
 
-// The levels each move credits (for the memory of t.slots), as indices c * (D + 1) + d. They
-// depend on the grid and D only, so they are kept while those stay the same (between the steps
-// of a mission).
-// What credit lists are built for: the free cells and the columns.
+// What credit lists are built for: the free cells and the columns (and D, kept beside).
 std::vector<std::uint8_t> credits_key(const Grid& grid) {
   std::vector<std::uint8_t> key(static_cast<std::size_t>(grid.size()) + 4);
   for (int b = 0; b < 4; ++b) key[grid.size() + b] = static_cast<std::uint8_t>(grid.cols() >> (8 * b));
   for (CellId c = 0; c < grid.size(); ++c) key[c] = grid.blocked(c) ? 0 : 1;
   return key;
 }
+// Whether `lists` were built, completely, for the request's grid and D.
+bool credits_kept(const PlanRequest& request, const BnbPlanner::Tables::Credits& lists) {
+  return lists.D == request.D && lists.built_for == credits_key(*request.grid);
+}
 
-// `lists` are those of `slots` slots (t.credits() of a memory's tables, or the memory-4 lists
-// built on a thread of their own: prepare_long_memory); D is the request's.
+// The levels each move credits, for `slots` slots, as indices c * (D + 1) + d, into `lists`
+// (t.credits() of a memory's tables, or the memory-4 lists built on a thread of their own:
+// prepare_long_memory). They depend on the grid and D only, so they are kept while those stay
+// the same (between the steps of a mission).
 bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Credits& lists,
                    Clock::time_point deadline) {
+  if (credits_kept(request, lists)) return true;
   const Grid& grid = *request.grid;
   const int D = request.D;
-  std::vector<std::uint8_t> key = credits_key(grid);
-  if (key == lists.built_for && lists.D == D) return true;
   lists.built_for.clear();  // the lists are incomplete until the end
   lists.first.assign(1, 0);
   lists.level.clear();
@@ -210,7 +212,7 @@ bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Cr
         lists.first.push_back(static_cast<std::int32_t>(lists.level.size()));
       }
   }
-  lists.built_for = std::move(key);
+  lists.built_for = credits_key(grid);
   lists.D = D;
   return true;
 }
@@ -437,10 +439,7 @@ bool long_memory_fits(const PlanRequest& request, const BnbPlanner::Tables& t, d
 
 std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
                                  Clock::time_point deadline) {
-  const BnbPlanner::Tables::Credits& kept = t.credit_lists[1];
-  if (t.threads < 2 || (kept.D == request.D && kept.built_for == credits_key(*request.grid)) ||
-      !long_memory_fits(request, t, max_mb))
-    return {};
+  if (t.threads < 2 || credits_kept(request, t.credit_lists[1]) || !long_memory_fits(request, t, max_mb)) return {};
   return std::jthread(
       [&request, &lists = t.credit_lists[1], deadline] { build_credits(request, slot_count(kLong), lists, deadline); });
 }

@@ -720,8 +720,8 @@ class ParallelPasses {
         trail.erase(trail.begin(), trail.end() - static_cast<std::ptrdiff_t>(keep));
         for (auto it = next.rbegin(); it != next.rend(); ++it) w.apply(w.dag.cell(pool[*it].node));
         trail.insert(trail.begin(), next.begin(), next.end());
-        // The running sums of the plan's own (apply and undo leave rounding in them that depends
-        // on the plans this thread walked before, and so would the bounds).
+        // The plan's own running sums (apply and undo leave rounding in them that depends on the
+        // plans this thread walked before, and so would the bounds).
         const Entry from = pool[index];
         w.ordinary_left = from.left;
         w.unreached_nu = from.nu;
