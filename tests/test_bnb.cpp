@@ -545,6 +545,41 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
   EXPECT_GE(completed, 1);
 }
 
+TEST(Bnb, ThreadsShareSubtreesAndKeepTheOptimumAndAnAdmissibleBound) {
+  // First steps whose passes take 10^5-10^6 nodes: on 2 and 4 threads the passes hand subtrees
+  // to idle threads (work sharing), the proven plan is the one thread's, and with a node limit
+  // that stops the passes midway (subtrees still queued) the bound stays above the optimum.
+  std::int64_t shared = 0;
+  for (const auto& [n, spare] : {std::pair{10, 24}, {10, 26}, {12, 26}}) {
+    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
+    const auto step = first_step({n, 2 * n - 3 + spare});
+    BnbPlanner one;
+    PlanRequest req = step->request(120);
+    req.threads = 1;
+    const PlanResult proven = one.solve(req);
+    ASSERT_EQ(proven.status, PlanStatus::optimal);
+    for (int threads : {2, 4}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      BnbPlanner bnb;
+      req.threads = threads;
+      req.node_limit = std::numeric_limits<std::int64_t>::max();
+      const PlanResult r = bnb.solve(req);
+      ASSERT_EQ(r.status, PlanStatus::optimal);
+      EXPECT_EQ(r.path, proven.path);
+      EXPECT_NEAR(r.objective, proven.objective, 1e-9);
+      shared += bnb.shared_subtrees();
+      for (const std::int64_t limit : {proven.nodes_explored / 4, proven.nodes_explored / 2}) {
+        req.node_limit = limit;
+        const PlanResult stopped = bnb.solve(req);
+        EXPECT_EQ(stopped.status, PlanStatus::node_limit) << limit;
+        EXPECT_GE(stopped.bound, proven.objective - 1e-9) << limit;
+        EXPECT_LE(stopped.objective, proven.objective + 1e-9) << limit;
+      }
+    }
+  }
+  EXPECT_GT(shared, 0);
+}
+
 TEST(Bnb, ALimitedStepReturnsTheBestPlanItsSearchFound) {
   // Steps stopped by a node limit in the passes after the Lagrangian stage, on 1, 2 and 4
   // threads: the plan returned is the incumbent the search ended with, also when the calling

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -220,6 +219,10 @@ bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::tim
   return build_credits(request, t.slots, t.credits(), deadline);
 }
 
+// Credits above this are summed on every thread (below it, the threads' hand-offs cost more
+// than they save).
+constexpr std::size_t kParallelCredits = 1 << 16;
+
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
 bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
   const BnbPlanner::Tables::Credits& lists = t.credits();
@@ -227,13 +230,18 @@ bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock:
   t.move_gain.resize(moves);
   std::vector<double> net(t.delta.size());  // per level: Delta - nu (one read per credit, not two)
   for (std::size_t i = 0; i < net.size(); ++i) net[i] = t.delta[i] - t.nu[i];
-  for (std::size_t i = 0; i < moves; ++i) {
-    if ((i & 16383) == 0 && Clock::now() > deadline) return false;
-    double gain = 0;
-    for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k) gain += net[lists.level[k]];
-    t.move_gain[i] = gain;
-  }
-  return true;
+  const int threads = lists.level.size() > kParallelCredits ? t.threads : 1;
+  std::atomic<bool> late = false;
+  t.pool->run(threads, [&](int part) {
+    const std::size_t end = moves * (part + 1) / threads;
+    for (std::size_t i = moves * part / threads; i < end; ++i) {
+      if ((i & 16383) == 0 && (late || Clock::now() > deadline)) return void(late = true);
+      double gain = 0;
+      for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k) gain += net[lists.level[k]];
+      t.move_gain[i] = gain;
+    }
+  });
+  return !late;
 }
 
 // The slots of a memory of four (85), and where a move m takes slot s, as to_go_of unrolls it.
@@ -289,8 +297,19 @@ template <int Slots>
 // The DP over the nodes [first, last), from the last down. Compiled for AVX-512 and AVX2 too
 // (picked at load time by the processor): the 85-slot DP runs 1.6-1.9x faster with AVX-512
 // than with the SSE2 of the default x86-64 target (docs/benchmarks.md).
-[[gnu::target_clones("avx512f", "avx2", "default")]] void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t,
-                                                                   ProductNode first, ProductNode last) {
+// (Not under ThreadSanitizer: its run time is not yet up when the loader calls the clones'
+// resolver, which then crashes.)
+#if defined(__SANITIZE_THREAD__)
+#define EISP_DP_CLONES
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define EISP_DP_CLONES
+#endif
+#endif
+#ifndef EISP_DP_CLONES
+#define EISP_DP_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+EISP_DP_CLONES void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
   if (t.slots == kSlots)
     for (ProductNode v = last - 1; v >= first; --v) to_go_of<kSlots>(dag, t, v);
   else if (t.slots == kLongSlots)
@@ -300,8 +319,8 @@ template <int Slots>
 }
 
 // DPs with more states than this (nodes from the source x slots) run on every thread (below
-// it, the threads' start costs more than they save).
-constexpr std::int64_t kParallelDpWork = 1000000;
+// it, the barrier at each energy level costs more than the threads save).
+constexpr std::int64_t kParallelDpWork = 1 << 19;
 
 // The DP level by level on `threads` threads: nodes are numbered by decreasing energy and every
 // edge lowers it, so the nodes of one energy are independent and their successors are done.
@@ -311,24 +330,18 @@ bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode so
   for (ProductNode v = source + 1; v < dag.node_count(); ++v)
     if (dag.energy(v) != dag.energy(v - 1)) first.push_back(v);
   first.push_back(dag.node_count());
-  std::atomic<bool> late = false;
+  bool late = false;
   std::ptrdiff_t level = static_cast<std::ptrdiff_t>(first.size()) - 2;
-  std::barrier sync(threads, [&]() noexcept {
-    --level;
-    if (Clock::now() > deadline) late = true;
-  });
-  const auto work = [&](int i) {
+  t.pool->run(threads, [&](int i) {
     while (level >= 0 && !late) {
       const ProductNode a = first[level], n = first[level + 1] - a;
       to_go_of(dag, t, a + n * i / threads, a + n * (i + 1) / threads);
-      sync.arrive_and_wait();
+      t.pool->arrive_and_wait([&] {
+        --level;
+        if (Clock::now() > deadline) late = true;
+      });
     }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
-    work(0);
-  }
+  });
   return !late;
 }
 

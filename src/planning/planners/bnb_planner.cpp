@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -77,6 +76,49 @@ struct Item {
   double bound;
 };
 
+// Work sharing in a pass on several threads: a thread out of subtrees waits here (hungry), and
+// busy threads hand over the unexplored children of the shallowest node on their path that has
+// some (Search::share). The pass ends when no thread is busy and nothing is queued.
+struct Donations {
+  alignas(64) std::atomic<int> hungry{0};  // read by every busy thread every 64 nodes
+  alignas(64) std::atomic<int> busy{0};    // threads searching a subtree (they may give)
+  std::atomic<int> queued{0};
+  std::mutex mutex;  // guards items and given
+  std::vector<Item> items;
+  std::int64_t given = 0;  // subtrees given in all
+
+  void give(std::vector<Item>& subtrees) {
+    const std::lock_guard lock(mutex);
+    for (Item& item : subtrees) items.push_back(std::move(item));
+    given += static_cast<std::int64_t>(subtrees.size());
+    queued.store(static_cast<int>(items.size()));
+  }
+  // A thread done with its subtree: the next one given away, waiting while a busy thread may
+  // still give one; false when none will come or `stop` is set.
+  bool take(Item& out, const std::atomic<bool>& stop) {
+    busy.fetch_sub(1);
+    bool counted = false;
+    for (int spins = 0;; ++spins) {
+      if (queued.load() > 0) {
+        const std::lock_guard lock(mutex);
+        if (!items.empty()) {
+          out = std::move(items.front());
+          items.erase(items.begin());
+          queued.store(static_cast<int>(items.size()));
+          busy.fetch_add(1);
+          if (counted) hungry.fetch_sub(1);
+          return true;
+        }
+      }
+      if (busy.load() == 0 || stop.load()) break;
+      if (!counted) hungry.fetch_add(1), counted = true;
+      if (spins > 1000) std::this_thread::yield();
+    }
+    if (counted) hungry.fetch_sub(1);
+    return false;
+  }
+};
+
 // The DFS. Coverage is exact: count[c][d] path cells at distance d of c, nearest[c] the least
 // such d; a move adds its terms and returns the increase of J, undo removes them again.
 struct alignas(64) Search {  // cache-line aligned: each thread writes its own
@@ -98,8 +140,15 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   double unreached_nu = 0;   // nu_prefix(c, nearest(c)): the shares of their unreached levels
   // In a parallel pass: what the threads share (the incumbent is there, not in best_path).
   Shared* shared = nullptr;
-  std::int64_t flushed = 0;    // nodes already added to shared->nodes
-  bool stop_at_first = false;  // stop at the first plan found (the deterministic pick)
+  Donations* donations = nullptr;  // in a pass that shares work: where subtrees are given
+  bool share_wanted = false;       // a thread is hungry: give at the next node
+  std::int64_t flushed = 0;        // nodes already added to shared->nodes
+  bool stop_at_first = false;      // stop at the first plan found (the deterministic pick)
+  // In the pick on several threads: the first subtree known to hold a plan, and this search's;
+  // a search of a later subtree is abandoned (whatever it finds comes after that plan).
+  const std::atomic<std::size_t>* first_found = nullptr;
+  std::size_t item_index = 0;
+  bool abandoned = false;
 
   double nu_before(CellId c, int d) const { return t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + d]; }
   // The two running sums from scratch (after the multipliers changed).
@@ -270,6 +319,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // grid): the clock, and in a parallel pass the shared node count and stop.
   void poll() {
     if (Clock::now() > deadline) return stop(PlanStatus::time_limit);
+    if (first_found && first_found->load(std::memory_order_relaxed) < item_index) stopped = abandoned = true;
     if (!shared) return;
     const std::int64_t total = shared->nodes.fetch_add(nodes - flushed) + (nodes - flushed);
     flushed = nodes;
@@ -278,6 +328,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       stopped = true;
       status = shared->status.load();
     }
+    if (donations && donations->hungry.load(std::memory_order_relaxed) > 0) share_wanted = true;
   }
   // Counts a node; false when the search must stop.
   bool count_node() {
@@ -294,6 +345,38 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     double gain;
     double bound;
   };
+  // The children of each node on the path (frames[d] for path[d]) that visit is going through:
+  // children [next, n) are not yet explored, and share can give them away.
+  struct Frame {
+    Child child[4];
+    int n = 0;
+    int next = 0;
+    double J = 0;
+  };
+  std::vector<Frame> frames{};  // one per depth (resize before a search)
+  std::size_t item_root = 0;    // the depth of the subtree's root (share gives nothing above it)
+
+  // Gives the unexplored children of the shallowest node of this subtree that has some (and
+  // can improve) to the hungry threads, as subtrees of their own. Their node counts as finished
+  // here (it may enter the table of finished states): the pass searches them before it ends, and
+  // at a stop their bounds are in the pass's open bound.
+  void share() {
+    share_wanted = false;
+    for (std::size_t d = item_root; d < path.size(); ++d) {
+      Frame& f = frames[d];
+      std::vector<Item> given;
+      for (int i = f.next; i < f.n && improves(f.child[i].bound); ++i) {
+        Item item{{path.begin() + 1, path.begin() + static_cast<std::ptrdiff_t>(d) + 1},
+                  f.child[i].slot,
+                  f.J + f.child[i].gain,
+                  f.child[i].bound};
+        item.prefix.push_back(f.child[i].node);
+        given.push_back(std::move(item));
+      }
+      f.n = f.next;
+      if (!given.empty()) return donations->give(given);
+    }
+  }
 
   // v: the last node of `path`, its last moves in `slot`, J the coverage of `path`.
   void visit(ProductNode v, int slot, double J) {
@@ -310,14 +393,18 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
                           dag.energy(v) <= BnbSeenTable::kMaxEnergy;
     const std::uint64_t key = set_hash ^ t.cell_key[2 * static_cast<std::size_t>(x) + 1];
     if (use_seen && s.seen.finished(key, x, s.path_set.data(), dag.energy(v))) return;
-    Child child[4];
-    const int n = children(v, slot, J, child);
-    for (int i = 0; i < n; ++i) {
+    Frame& f = frames[path.size() - 1];
+    const Child* child = f.child;
+    f.n = children(v, slot, J, f.child);
+    f.J = J;
+    for (int i = 0; i < f.n; ++i) {
       if (stopped) {
         open_bound = std::max(open_bound, child[i].bound);
         continue;
       }
       if (!improves(child[i].bound)) break;
+      f.next = i + 1;
+      if (share_wanted) share();
       descend(child[i], [&] { visit(child[i].node, child[i].slot, J + child[i].gain); });
     }
     // Only finished states go into the table (a state on the stack is still being explored):
@@ -398,7 +485,9 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       enter_cell(dag.cell(v));
       path.push_back(v);
     }
+    item_root = path.size() - 1;
     visit(item.prefix.back(), item.slot, item.J);
+    item_root = 0;
     for (auto it = item.prefix.rbegin(); it != item.prefix.rend(); ++it) {
       path.pop_back();
       leave_cell(dag.cell(*it));
@@ -532,26 +621,17 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   }
 };
 
-// Rounds of work(i) on `threads` threads (i = 0 the calling one), with between two rounds
-// between() on one of them while the others wait; the rounds end when it returns false.
+// Rounds of work(i) on `threads` threads of `pool` (i = 0 the calling one), with between two
+// rounds between() on one of them while the others wait; the rounds end when it returns false.
 template <class Work, class Between>
-void in_lockstep(std::size_t threads, const Work& work, const Between& between) {
-  if (threads == 1) {
-    do work(0);
-    while (between());
-    return;
-  }
+void in_lockstep(WorkerPool& pool, std::size_t threads, const Work& work, const Between& between) {
   bool more = true;
-  std::barrier sync(static_cast<std::ptrdiff_t>(threads), [&]() noexcept { more = between(); });
-  const auto rounds = [&](std::size_t i) {
+  pool.run(static_cast<int>(threads), [&](int i) {
     while (more) {
-      work(i);
-      sync.arrive_and_wait();
+      work(static_cast<std::size_t>(i));
+      pool.arrive_and_wait([&] { more = between(); });
     }
-  };
-  std::vector<std::jthread> pool;
-  for (std::size_t i = 1; i < threads; ++i) pool.emplace_back(rounds, i);
-  rounds(0);
+  });
 }
 
 // The passes of the second stage on several threads: the root's subtrees `depth` moves down
@@ -570,6 +650,7 @@ class ParallelPasses {
       st.visits = main.s.visits;
       st.seen.reset(static_cast<int>(st.visits.size()));
       Search w{main.dag, main.t, st, main.to_goal, main.deadline, main.node_limit, main.path, {}};
+      w.frames.resize(main.frames.size());
       w.ordinary_left = main.ordinary_left;
       w.unreached_nu = main.unreached_nu;
       w.set_hash = main.set_hash;
@@ -600,20 +681,26 @@ class ParallelPasses {
     double plan_J = kNegInf;
     const std::int64_t base = main_.nodes;
     std::atomic<std::int64_t> nodes = 0;
-    const auto work = [&](Search& w) {
+    // Each search set up here, before the threads start (main's own fields last: the others read
+    // them).
+    for_each_search([&](Search& w) {
       w.floor = main_.floor;
       w.stop_at_first = true;
       w.nodes = 0;
       w.node_limit = main_.node_limit - base;
       w.s.seen.next_generation();
+      if (!others_.empty()) w.first_found = &found;
+    });
+    const auto work = [&](Search& w) {
       for (std::size_t k; !limit && (k = next++) < found.load();) {
         w.best = w.floor;
-        w.stopped = false;
+        w.stopped = w.abandoned = false;
         w.status = PlanStatus::optimal;
+        w.item_index = k;
         if (w.improves(items_[k].bound)) w.search_item(items_[k]);
         if (w.status != PlanStatus::optimal) {
           limit = true;
-        } else if (w.stopped) {
+        } else if (w.stopped && !w.abandoned) {
           const std::lock_guard lock(mutex);
           if (k < found) {
             found = k;
@@ -623,7 +710,8 @@ class ParallelPasses {
         }
       }
       w.s.seen.next_generation();
-      w.stop_at_first = w.stopped = false;
+      w.stop_at_first = w.stopped = w.abandoned = false;
+      w.first_found = nullptr;
       nodes += w.nodes;
     };
     run(work, base, nodes);
@@ -639,15 +727,23 @@ class ParallelPasses {
     shared.best_path = main_.best_path;
     const std::int64_t base = main_.nodes;
     std::atomic<std::size_t> next = 0;
+    Donations donations;
+    donations.busy = static_cast<int>(others_.size()) + 1;
+    for_each_search([&](Search& w) { join(w, shared, base); });
     const auto work = [&](Search& w) {
-      join(w, shared, base);
       w.open_bound = kNegInf;
-      for (std::size_t k; (k = next++) < items_.size();) {
+      const auto search = [&](const Item& item) {
         if (w.stopped)
-          w.open_bound = std::max(w.open_bound, items_[k].bound);
-        else if (w.improves(items_[k].bound))
-          w.search_item(items_[k]);
-      }
+          w.open_bound = std::max(w.open_bound, item.bound);
+        else if (w.improves(item.bound))
+          w.search_item(item);
+      };
+      // The subtrees in their order, then (on several threads) those the others give away.
+      if (!others_.empty()) w.donations = &donations;
+      for (std::size_t k; (k = next++) < items_.size();) search(items_[k]);
+      for (Item item; !others_.empty() && donations.take(item, shared.stop);) search(item);
+      w.donations = nullptr;
+      w.share_wanted = false;
       leave(w, shared);
       w.s.seen.next_generation();
     };
@@ -655,6 +751,8 @@ class ParallelPasses {
     main_.stopped = shared.stop.load();
     main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
     for (const Search& w : others_) main_.open_bound = std::max(main_.open_bound, w.open_bound);
+    for (const Item& item : donations.items) main_.open_bound = std::max(main_.open_bound, item.bound);  // a stop
+    shared_subtrees += donations.given;
     // The shared incumbent, whoever found it (main's record() raises main_.best, not its path,
     // so a test of shared.best > main_.best would keep main's older plan).
     main_.best = shared.best.load();
@@ -687,22 +785,42 @@ class ParallelPasses {
     };
     const std::size_t threads = others_.size() + 1;
     const auto search_of = [&](std::size_t i) -> Search& { return i == 0 ? main_ : others_[i - 1]; };
-    std::vector<Entry> pool{{source_, kNoSlot, -1, J0_, main_.ordinary_left, main_.unreached_nu}};
+    // Every partial plan the beam extends, reserved at once (a level adds at most `width`).
+    PageVector<Entry> pool;
+    pool.reserve(width * (static_cast<std::size_t>(main_.dag.energy(source_)) + 1) + 1);
+    pool.push_back({source_, kNoSlot, -1, J0_, main_.ordinary_left, main_.unreached_nu});
     std::vector<std::int32_t> level{0};
-    std::vector<std::vector<Candidate>> found(threads);
-    std::vector<Goal> goals(threads);
+    struct alignas(64) Found {  // what a thread found in a level (a cache line of its own)
+      std::vector<Candidate> candidates;
+      Goal goal;
+    };
+    std::vector<Found> found(threads);
     Shared shared;
     shared.best = main_.best;
     const std::int64_t base = main_.nodes, main_limit = main_.node_limit;
-    for (std::size_t i = 0; i < threads; ++i) join(search_of(i), shared, base);
+    for_each_search([&](Search& w) { join(w, shared, base); });
+    // The `width` candidates of highest bound, the first in their order among equal bounds (so
+    // that the beam does not depend on how the level was split), in their order.
+    const auto keep_best = [](std::vector<Candidate>& list, std::size_t width) {
+      if (list.size() <= width) return;
+      std::vector<double> bounds;
+      bounds.reserve(list.size());
+      for (const Candidate& c : list) bounds.push_back(c.bound);
+      std::nth_element(bounds.begin(), bounds.begin() + static_cast<std::ptrdiff_t>(width - 1), bounds.end(),
+                       std::greater<>());
+      const double last = bounds[width - 1];
+      std::size_t ties = width - static_cast<std::size_t>(std::count_if(
+                                     list.begin(), list.end(), [last](const Candidate& c) { return c.bound > last; }));
+      std::erase_if(list, [&](const Candidate& c) { return c.bound < last || (c.bound == last && ties-- == 0); });
+    };
     // A thread goes from one partial plan of its part of the level to the next by undoing the
     // moves after their last common one and applying the next plan's (the level is in the order
     // of a depth-first walk of the plans' tree, so neighbours share most of their moves).
     const auto expand = [&](std::size_t i) {
       Search& w = search_of(i);
       std::vector<std::int32_t> trail, next;  // the plans applied now and the next, leaf first
-      found[i].clear();
-      goals[i] = Goal{};
+      found[i].candidates.clear();
+      found[i].goal = Goal{};
       const double ordinary_left = w.ordinary_left, unreached_nu = w.unreached_nu;
       const std::size_t n = level.size();
       for (std::size_t k = n * i / threads; k < n * (i + 1) / threads && !w.stopped; ++k) {
@@ -733,21 +851,30 @@ class ParallelPasses {
           const double gain = w.gain_of(z, ordinary, nu_taken);
           const Entry child{v, m, index, from.J + gain, from.left - ordinary, from.nu - nu_taken};
           if (w.dag.is_goal(v)) {
-            if (child.J > goals[i].J) goals[i] = {child.J, index, v};
+            if (child.J > found[i].goal.J) found[i].goal = {child.J, index, v};
             continue;
           }
           const double b = w.bound_after(v, m, child.J, ordinary, nu_taken);
-          if (w.improves(b)) found[i].push_back({b, child});
+          if (w.improves(b)) found[i].candidates.push_back({b, child});
         }
       }
       for (const std::int32_t a : trail) w.undo(w.dag.cell(pool[a].node));
       w.ordinary_left = ordinary_left;
       w.unreached_nu = unreached_nu;
+      // The thread's own best `width` (a superset of its share of the level's best), in the order
+      // of a depth-first walk of the plans' tree: by parent, then node (a parent's successors are
+      // distinct nodes). The threads' parts of the level are in that order one after the other.
+      keep_best(found[i].candidates, width);
+      std::sort(found[i].candidates.begin(), found[i].candidates.end(), [](const Candidate& a, const Candidate& b) {
+        return a.entry.parent != b.entry.parent ? a.entry.parent < b.entry.parent : a.entry.node < b.entry.node;
+      });
     };
+    std::vector<Candidate> candidates;
     // Between levels, on one thread: the plans completed, then the next level.
     double completed = kNegInf;
     const auto next_level = [&]() {
-      for (const Goal& g : goals) {
+      for (const Found& f : found) {
+        const Goal& g = f.goal;
         completed = std::max(completed, g.J);
         if (g.J <= main_.best) continue;
         main_.best = g.J;
@@ -758,27 +885,18 @@ class ParallelPasses {
       shared.best = main_.best;
       level.clear();
       if (shared.stop.load()) return false;
-      std::vector<Candidate> candidates;
-      for (const auto& list : found)
-        for (const Candidate& c : list)
+      candidates.clear();
+      for (const Found& f : found)
+        for (const Candidate& c : f.candidates)
           if (main_.improves(c.bound)) candidates.push_back(c);
-      if (candidates.size() > width) {
-        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(width), candidates.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.bound > b.bound; });
-        candidates.resize(width);
-      }
-      // In the order of a depth-first walk of the plans' tree (the last level is in it): by parent,
-      // then node (a parent's successors are distinct nodes), whatever the thread count.
-      std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        return a.entry.parent != b.entry.parent ? a.entry.parent < b.entry.parent : a.entry.node < b.entry.node;
-      });
+      keep_best(candidates, width);
       for (const Candidate& c : candidates) {
         level.push_back(static_cast<std::int32_t>(pool.size()));
         pool.push_back(c.entry);
       }
       return !level.empty();
     };
-    in_lockstep(threads, expand, next_level);
+    in_lockstep(*main_.t.pool, threads, expand, next_level);
     for (std::size_t i = 0; i < threads; ++i) leave(search_of(i), shared);
     tally(base, main_limit, shared.nodes.load());
     main_.stopped = shared.stop.load();
@@ -786,8 +904,9 @@ class ParallelPasses {
     return completed;
   }
 
-  // Nodes of the passes, and of their busiest threads (summed over the passes).
-  std::int64_t parallel = 0, longest = 0;
+  // Nodes of the passes, and of their busiest threads (summed over the passes); subtrees the
+  // threads of the passes gave to each other.
+  std::int64_t parallel = 0, longest = 0, shared_subtrees = 0;
 
  private:
   static constexpr int kMaxDepth = 24;
@@ -798,11 +917,8 @@ class ParallelPasses {
   template <class Work>
   void run(const Work& work, std::int64_t base, const std::atomic<std::int64_t>& explored) {
     const std::int64_t main_limit = main_.node_limit;
-    {
-      std::vector<std::jthread> pool;
-      for (Search& w : others_) pool.emplace_back([&] { work(w); });
-      work(main_);
-    }
+    main_.t.pool->run(static_cast<int>(others_.size()) + 1,
+                      [&](int i) { work(i == 0 ? main_ : others_[static_cast<std::size_t>(i) - 1]); });
     tally(base, main_limit, explored.load());
   }
   // Counts a run's nodes (`explored` in all, main's count at its start `base`) into main and the
@@ -814,6 +930,12 @@ class ParallelPasses {
     longest += most;
     parallel += explored;
     main_.nodes = base + explored;
+  }
+  // f(w) for every search, main's last (the others' set-up reads main's fields).
+  template <class F>
+  void for_each_search(const F& f) {
+    for (Search& w : others_) f(w);
+    f(main_);
   }
   // A search (main or another) joins a run against `shared`: main's floor and incumbent, and
   // the nodes left of main's budget (main's count at the run's start `base`). leave adds the
@@ -898,7 +1020,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
   beams_best_ = search_best_ = kNegInf;
-  beams_nodes_ = 0;
+  beams_nodes_ = shared_subtrees_ = 0;
   const bool built = bnb_bound::build(request, tables_, deadline);
   if (!built) {
     PlanResult result = untimely_result(request, tables_.coverage);
@@ -910,6 +1032,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
 
   Search search{dag, tables_, tables_.state, dag.energy_to_goal(), deadline, request.node_limit, {}, {}};
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
+  search.frames.resize(search.path.capacity());
   search.best_path.reserve(search.path.capacity());
   // First incumbents: the warm start (e.g. the rest of the last plan) and a least-energy path,
   // so that a plan exists whatever the limits.
@@ -942,6 +1065,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.passes(upper, [&] { parallel.pass(); });
     parallel_nodes += parallel.parallel;
     longest_nodes += parallel.longest;
+    shared_subtrees_ += parallel.shared_subtrees;
   };
   const auto pick = [&] {
     search.pick(request.rewards, [&] {

@@ -12,6 +12,7 @@
 #include "eisp/planning/planner.h"
 #include "eisp/planning/planners/bnb_seen_table.h"
 #include "eisp/planning/planners/huge_pages.h"
+#include "eisp/planning/planners/worker_pool.h"
 
 namespace eisp {
 
@@ -66,6 +67,9 @@ class BnbPlanner final : public Planner {
   // The J of the incumbent the last solve's search ended with: its result's objective (up to
   // rounding), whichever thread found the plan.
   double search_best() const { return search_best_; }
+  // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
+  // out of subtrees takes the unexplored children of a busy one's shallowest open node).
+  std::int64_t shared_subtrees() const { return shared_subtrees_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
   static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
@@ -106,8 +110,8 @@ class BnbPlanner final : public Planner {
     // The levels each move credits, for one memory (bnb_bound.cpp), kept while the grid and D
     // stay the same (between the steps of a mission).
     struct Credits {
-      std::vector<std::int32_t> first;      // per move (z * 4 + m) * slots + s: offsets into level
-      std::vector<std::int32_t> level;      // levels c * (D + 1) + d the move credits
+      PageVector<std::int32_t> first;       // per move (z * 4 + m) * slots + s: offsets into level
+      PageVector<std::int32_t> level;       // levels c * (D + 1) + d the move credits
       std::vector<std::uint8_t> built_for;  // the free cells and the columns they were built for
       int D = -1;
     };
@@ -116,7 +120,7 @@ class BnbPlanner final : public Planner {
     Credits& credits() { return credit_lists[slots == 5 ? 0 : 1]; }
     std::vector<double> nu;         // [c * (D + 1) + d]
     std::vector<double> nu_prefix;  // [c * (D + 2) + k] = sum of nu(c, d) over d < k
-    std::vector<double> move_gain;  // [(z * 4 + m) * slots + s]: a move's credits less their nu
+    PageVector<double> move_gain;   // [(z * 4 + m) * slots + s]: a move's credits less their nu
     // [node * slots + s]: DP bound on the gain still to come (not value-initialised: on a large DAG
     // the first touch of its pages is part of the DP, which watches the clock)
     std::unique_ptr<double[], HugePageDeleter<double>> to_go;  // (in huge pages: huge_pages.h)
@@ -131,7 +135,8 @@ class BnbPlanner final : public Planner {
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
     int threads = 1;                      // threads of this step (the DP and the search)
-    int horizon = 0;                      // moves searched before the completion (0: all), PlanRequest
+    std::unique_ptr<WorkerPool> pool = std::make_unique<WorkerPool>();  // their threads
+    int horizon = 0;  // moves searched before the completion (0: all), PlanRequest
   };
 
  private:
@@ -141,6 +146,7 @@ class BnbPlanner final : public Planner {
   std::vector<double> last_nu_;       // the multipliers the last Lagrangian stage ended with
   std::int64_t critical_nodes_ = 0;
   std::int64_t beams_nodes_ = 0;
+  std::int64_t shared_subtrees_ = 0;
   double beams_best_ = -std::numeric_limits<double>::infinity();
   double search_best_ = -std::numeric_limits<double>::infinity();
 };
