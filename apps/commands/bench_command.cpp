@@ -289,11 +289,11 @@ void print_mission(const char* world, const std::string& backend, double limit, 
 }
 
 // One first step with 1 and 2 threads in the same run, each on a new planner (a cold solve, as
-// a mission's first step is): pairs in turn, up to three while the pairs so far took under 5 s,
-// the median wall of each count shown (the VM's speed drifts within a minute). Nodes, CPU and
-// the busiest thread are of the first pair.
+// a mission's first step is): pairs in turn, up to fifteen while the pairs so far took under
+// 5 s, the median wall of each count shown (the VM's speed drifts by 15-40% within a minute, so
+// a short step needs many pairs). Nodes, CPU and the busiest thread are of the first pair.
 void threads_row(const RuntimeCase& c, const BenchArgs& args) {
-  constexpr int kMaxPairs = 3;
+  constexpr int kMaxPairs = 15;
   constexpr double kPairsMs = 5000;
   const auto step = first_step(c);
   PlanResult r[2];
@@ -467,7 +467,7 @@ void bench_large(const BenchArgs& args) {
               std::thread::hardware_concurrency());
   std::printf(
       "## Threads: hard first steps, bnb with 1 and 2 threads in the same run (limit %g s)\n\n"
-      "Each solve on a new planner; pairs (1 then 2 threads) in turn, up to 3 while they took under 5 s. "
+      "Each solve on a new planner; pairs (1 then 2 threads) in turn, up to 15 while they took under 5 s. "
       "speed-up = median wall(1) / median wall(2); balance = nodes(1) / nodes on the busiest thread of the "
       "2-thread run (the speed-up if every node cost the same, whatever else the machine runs); nodes, CPU and "
       "status of the first pair; same plan: every proven solve returned the same plan\n\n"
