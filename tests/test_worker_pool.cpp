@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -72,6 +73,20 @@ TEST(WorkerPool, TheBarrierHoldsEveryThreadAndRunsItsCompletionOnce) {
     EXPECT_EQ(completions, kRounds);
     for (int r = 0; r < kRounds; ++r) EXPECT_EQ(sum[static_cast<std::size_t>(r)].load(), threads * (threads + 1) / 2);
   }
+}
+
+TEST(WorkerPool, AnExceptionOfTheCallingThreadsPartLeavesTheRunOnceTheOthersAreDone) {
+  WorkerPool pool;
+  std::atomic<bool> other_done = false;
+  EXPECT_THROW(pool.run(2,
+                        [&](int i) {
+                          if (i == 0) throw std::runtime_error("part 0");
+                          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                          other_done = true;
+                        }),
+               std::runtime_error);
+  EXPECT_TRUE(other_done);
+  expect_each_index_once(pool, 2, 10);  // and the pool still works
 }
 
 }  // namespace

@@ -112,7 +112,12 @@ struct Donations {
       }
       if (busy.load() == 0 || stop.load()) break;
       if (!counted) hungry.fetch_add(1), counted = true;
-      if (spins > 1000) std::this_thread::yield();
+      // Spin, then yield the core, then (after a millisecond or so) nap: a busy thread gives
+      // work within 64 nodes of being asked, but may have none to give for long.
+      if (spins > 20000)
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      else if (spins > 1000)
+        std::this_thread::yield();
     }
     if (counted) hungry.fetch_sub(1);
     return false;
@@ -861,13 +866,14 @@ class ParallelPasses {
       for (const std::int32_t a : trail) w.undo(w.dag.cell(pool[a].node));
       w.ordinary_left = ordinary_left;
       w.unreached_nu = unreached_nu;
-      // The thread's own best `width` (a superset of its share of the level's best), in the order
-      // of a depth-first walk of the plans' tree: by parent, then node (a parent's successors are
-      // distinct nodes). The threads' parts of the level are in that order one after the other.
-      keep_best(found[i].candidates, width);
+      // In the order of a depth-first walk of the plans' tree: by parent, then node (a parent's
+      // successors are distinct nodes); the threads' parts of the level are in that order one
+      // after the other. Then the thread's own best `width` in that order (among equal bounds the
+      // first): a superset of what the level's best `width` has of this part, whatever the split.
       std::sort(found[i].candidates.begin(), found[i].candidates.end(), [](const Candidate& a, const Candidate& b) {
         return a.entry.parent != b.entry.parent ? a.entry.parent < b.entry.parent : a.entry.node < b.entry.node;
       });
+      keep_best(found[i].candidates, width);
     };
     std::vector<Candidate> candidates;
     // Between levels, on one thread: the plans completed, then the next level.

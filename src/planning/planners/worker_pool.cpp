@@ -71,7 +71,12 @@ void WorkerPool::run(int threads, const void* job, Erased call) {
   active_ = threads;
   const std::uint32_t finished = finished_generation_.load();
   release(job_generation_);
-  call(job, 0);
+  try {
+    call(job, 0);
+  } catch (...) {  // the other threads still use the job's data: wait for them first
+    wait_while(finished_generation_, finished);
+    throw;
+  }
   wait_while(finished_generation_, finished);
 }
 

@@ -21,7 +21,9 @@ class WorkerPool {
 
   // Runs job(i) for i = 0 .. threads - 1, job(0) on the calling thread and the others on the
   // pool's threads (started at the first run that needs them), and returns when every one has
-  // returned. A job must not throw (an exception ends the program, as in a std::thread).
+  // returned. A job must not throw on a pool thread (that ends the program, as in a
+  // std::thread); an exception of job(0) leaves run once the others are done (a job that waits
+  // at arrive_and_wait for the thread that threw never is: parts with barriers must not throw).
   template <class Job>
   void run(int threads, const Job& job) {
     if (threads <= 1) {  // no pool thread runs: they read active_ only during a run
