@@ -343,20 +343,64 @@ TEST(BnbBound, MemoryFourCreditsBuiltOnAThreadOfTheirOwnAreThoseBuiltInLine) {
   ASSERT_TRUE(bnb_bound::lengthen_memory(request, inline_tables, 1e6));
   early.threads = 2;
   bnb_bound::build(request, early);
+  const std::size_t to_go_size = static_cast<std::size_t>(request.dag->node_count()) * bnb_bound::slot_count(4);
   {
     std::jthread lists = bnb_bound::prepare_long_memory(request, early, 1e6);
     ASSERT_TRUE(lists.joinable());
+    lists.join();
   }
   EXPECT_EQ(early.credit_lists[1].first, inline_tables.credit_lists[1].first);
   EXPECT_EQ(early.credit_lists[1].level, inline_tables.credit_lists[1].level);
+  // The DP and move gain tables of memory 4 made ready too, and taken by lengthen_memory.
+  EXPECT_EQ(early.long_to_go_size, to_go_size);
+  EXPECT_EQ(early.long_move_gain.size(), inline_tables.move_gain.size());
   EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e6).joinable());  // kept: nothing to build
   ASSERT_TRUE(bnb_bound::lengthen_memory(request, early, 1e6));
+  EXPECT_EQ(early.to_go_size, to_go_size);
+  EXPECT_LT(early.long_to_go_size, to_go_size);  // memory 2's table, given back
   EXPECT_EQ(bnb_bound::root_bound(request, early), bnb_bound::root_bound(request, inline_tables));
   early.threads = 1;
   early.credit_lists[1] = {};
   EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e6).joinable());  // one thread: in line
   early.threads = 2;
   EXPECT_FALSE(bnb_bound::prepare_long_memory(request, early, 1e-6).joinable());  // too large
+}
+
+// A stop request (the thread's destructor, when the step ends before it needs the lists) leaves
+// the lists complete or unbuilt, never in part: memory 4 then bounds as when built in line.
+TEST(BnbBound, MemoryFourCreditsStoppedEarlyAreCompleteOrUnbuilt) {
+  const auto step = first_step(RuntimeCase::with_spare(8, 12));
+  PlanRequest request = step->request(600);
+  BnbPlanner::Tables inline_tables;
+  bnb_bound::build(request, inline_tables);
+  ASSERT_TRUE(bnb_bound::lengthen_memory(request, inline_tables, 1e6));
+  int unbuilt = 0;
+  for (int run = 0; run < 8; ++run) {
+    BnbPlanner::Tables early;
+    early.threads = 2;
+    bnb_bound::build(request, early);
+    {
+      std::jthread lists = bnb_bound::prepare_long_memory(request, early, 1e6);
+      ASSERT_TRUE(lists.joinable());
+      if (run == 0)
+        lists.join();  // to the end
+      else
+        lists.request_stop();
+    }
+    const auto& lists = early.credit_lists[1];
+    if (lists.built_for.empty()) {
+      ++unbuilt;
+      EXPECT_TRUE(lists.first.empty());
+      EXPECT_TRUE(lists.level.empty());
+    } else {
+      EXPECT_EQ(lists.first, inline_tables.credit_lists[1].first);
+      EXPECT_EQ(lists.level, inline_tables.credit_lists[1].level);
+    }
+    ASSERT_TRUE(bnb_bound::lengthen_memory(request, early, 1e6));
+    EXPECT_EQ(bnb_bound::root_bound(request, early), bnb_bound::root_bound(request, inline_tables));
+  }
+  EXPECT_LT(unbuilt, 8);  // run 0
+  EXPECT_GT(unbuilt, 0);  // a stop before the first cell ends it at once
 }
 
 TEST(HugePages, LargeBlocksAreAlignedToAHugePageAndEveryBlockIsUsable) {

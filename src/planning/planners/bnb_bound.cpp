@@ -33,6 +33,16 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   t.state.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
 }
 
+// f(row, col) for the cells of the grid within distance k of cell `centre`.
+template <class F>
+void for_each_within(const Grid& grid, Cell centre, int k, F&& f) {
+  for (int r = std::max(0, centre.row - k); r <= std::min(grid.rows() - 1, centre.row + k); ++r) {
+    const int span = k - std::abs(r - centre.row);
+    for (int col = std::max(0, centre.col - span); col <= std::min(grid.cols() - 1, centre.col + span); ++col)
+      f(r, col);
+  }
+}
+
 // need_k(x) = min over y within distance k of c of |x - y|_1 + to_goal(y), for k = 0..D, into
 // t.high_need at high cell h: an L1 distance transform (a forward and a backward sweep) from the
 // cells within k of c, whose start values are their energies to the goal.
@@ -44,13 +54,10 @@ void high_need_of(const Grid& grid, const std::vector<int>& to_goal, std::size_t
   const Cell cc = grid.cell(t.high_cells[h]);
   for (int k = 0; k <= D; ++k) {
     field.assign(static_cast<std::size_t>(grid.size()), kFar);
-    for (int r = std::max(0, cc.row - k); r <= std::min(rows - 1, cc.row + k); ++r) {
-      const int span = k - std::abs(r - cc.row);
-      for (int col = std::max(0, cc.col - span); col <= std::min(cols - 1, cc.col + span); ++col) {
-        const CellId y = grid.id(r, col);
-        if (grid.free(y) && to_goal[y] >= 0) field[y] = to_goal[y];
-      }
-    }
+    for_each_within(grid, cc, k, [&](int r, int col) {
+      const CellId y = grid.id(r, col);
+      if (grid.free(y) && to_goal[y] >= 0) field[y] = to_goal[y];
+    });
     for (int r = 0; r < rows; ++r)
       for (int col = 0; col < cols; ++col) {
         std::int32_t& f = field[static_cast<std::size_t>(r) * cols + col];
@@ -149,17 +156,21 @@ template <class F>
 void for_each_credit(const Grid& grid, int D, CellId z, int m, int s, F&& f) {
   const Cell zc = grid.cell(z);
   const MoveCells mc = move_cells(grid, z, m, s);
-  for (int r = std::max(0, zc.row - D); r <= std::min(grid.rows() - 1, zc.row + D); ++r) {
-    const int span = D - std::abs(r - zc.row);
-    for (int col = std::max(0, zc.col - span); col <= std::min(grid.cols() - 1, zc.col + span); ++col) {
-      const CellId c = grid.id(r, col);
-      const int d = std::abs(r - zc.row) + std::abs(col - zc.col);
-      if (grid.blocked(c)) continue;
-      bool farther = true;
-      for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
-      if (farther) f(c, d);
-    }
-  }
+  for_each_within(grid, zc, D, [&](int r, int col) {
+    const CellId c = grid.id(r, col);
+    const int d = std::abs(r - zc.row) + std::abs(col - zc.col);
+    if (grid.blocked(c)) return;
+    bool farther = true;
+    for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
+    if (farther) f(c, d);
+  });
+}
+
+// The free cells within distance D of z.
+std::size_t free_within(const Grid& grid, CellId z, int D) {
+  std::size_t count = 0;
+  for_each_within(grid, grid.cell(z), D, [&](int r, int col) { count += grid.free(grid.id(r, col)) ? 1 : 0; });
+  return count;
 }
 
 // Whether the move (z, m, s) exists on this grid: the cell it leaves and the earlier cells its
@@ -194,23 +205,38 @@ bool credits_kept(const PlanRequest& request, const BnbPlanner::Tables::Credits&
 // prepare_long_memory). They depend on the grid and D only, so they are kept while those stay
 // the same (between the steps of a mission).
 bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Credits& lists,
-                   Clock::time_point deadline) {
+                   Clock::time_point deadline, std::stop_token stop = {}) {
   if (credits_kept(request, lists)) return true;
   const Grid& grid = *request.grid;
   const int D = request.D;
   lists.built_for.clear();  // the lists are incomplete until the end
-  lists.first.assign(1, 0);
-  lists.level.clear();
+  // Built in vectors of this function (their memory taken from the lists), which are moved into
+  // the lists at the end: on another thread (prepare_long_memory), writes of the lists' own
+  // ends at every credit cost the step's search more than the lists' work (their cache line
+  // holds fields it reads), measured 4 ms on a 10x10 step.
+  PageVector<std::int32_t> first = std::move(lists.first), level = std::move(lists.level);
+  // Room for all of them at once: a move credits free cells within D of its cell. The lists do
+  // not grow by copies then (each copy touches fresh pages).
+  constexpr std::size_t kMaxReserved = std::size_t{1} << 24;
+  std::size_t most = 0;
+  for (CellId z = 0; z < grid.size(); ++z)
+    if (grid.free(z)) most += free_within(grid, z, D);
+  first.reserve(static_cast<std::size_t>(grid.size()) * 4 * slots + 1);
+  level.reserve(std::min(kMaxReserved, most * 4 * static_cast<std::size_t>(slots)));
+  first.assign(1, 0);
+  level.clear();
   for (CellId z = 0; z < grid.size(); ++z) {
-    if ((z & 255) == 0 && Clock::now() > deadline) return false;
+    if ((z & 15) == 0 && (stop.stop_requested() || ((z & 255) == 0 && Clock::now() > deadline))) return false;
     for (int m = 0; m < 4; ++m)
       for (int s = 0; s < slots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
           for_each_credit(grid, D, z, m, s,
-                          [&](CellId c, int d) { lists.level.push_back(static_cast<std::int32_t>(c * (D + 1) + d)); });
-        lists.first.push_back(static_cast<std::int32_t>(lists.level.size()));
+                          [&](CellId c, int d) { level.push_back(static_cast<std::int32_t>(c * (D + 1) + d)); });
+        first.push_back(static_cast<std::int32_t>(level.size()));
       }
   }
+  lists.first = std::move(first);
+  lists.level = std::move(level);
   lists.built_for = credits_key(grid);
   lists.D = D;
   return true;
@@ -221,7 +247,7 @@ bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::tim
 
 // Credits above this are summed on every thread (below it, the threads' hand-offs cost more
 // than they save).
-constexpr std::size_t kParallelCredits = 1 << 16;
+constexpr std::size_t kParallelCredits = 1 << 18;
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
 bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
@@ -453,8 +479,33 @@ bool long_memory_fits(const PlanRequest& request, const BnbPlanner::Tables& t, d
 std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
                                  Clock::time_point deadline) {
   if (t.threads < 2 || credits_kept(request, t.credit_lists[1]) || !long_memory_fits(request, t, max_mb)) return {};
-  return std::jthread(
-      [&request, &lists = t.credit_lists[1], deadline] { build_credits(request, slot_count(kLong), lists, deadline); });
+  const std::size_t to_go_size = static_cast<std::size_t>(request.dag->node_count()) * slot_count(kLong);
+  const std::size_t moves = static_cast<std::size_t>(request.grid->size()) * 4 * slot_count(kLong);
+  const bool to_go_short = t.to_go_size < to_go_size, gains_short = t.move_gain.capacity() < moves;
+  return std::jthread([&request, &t, deadline, to_go_size, moves, to_go_short, gains_short](std::stop_token stop) {
+    try {
+      if (!build_credits(request, slot_count(kLong), t.credit_lists[1], deadline, stop)) return;
+      // The memory-4 DP and move gain tables too, their pages touched here (a fresh page's first
+      // touch is a fault: 4 KiB pages took ~12 us each on a 2-vCPU VM, ~3 ms per MiB).
+      constexpr std::size_t kChunk = 8192;  // values between two looks at the stop
+      if (to_go_short) {
+        t.long_to_go_size = 0;
+        t.long_to_go.reset(static_cast<double*>(allocate_pages(to_go_size * sizeof(double))));
+        for (std::size_t i = 0; i < to_go_size; i += kChunk) {
+          if (stop.stop_requested()) return;
+          std::fill(t.long_to_go.get() + i, t.long_to_go.get() + std::min(to_go_size, i + kChunk), 0.0);
+        }
+        t.long_to_go_size = to_go_size;
+      }
+      if (gains_short) {
+        t.long_move_gain.reserve(moves);
+        for (std::size_t i = 0; i < moves && !stop.stop_requested(); i += kChunk)
+          t.long_move_gain.resize(std::min(moves, i + kChunk));
+      }
+    } catch (const std::bad_alloc&) {
+      // What is not built is built on the step's own thread when it is needed (and fails there).
+    }
+  });
 }
 
 bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb, Clock::time_point deadline) {
@@ -467,6 +518,12 @@ bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double m
       deadline)
     return false;
   set_memory(t, kLong);
+  // The tables prepare_long_memory made ready, when the step's own are smaller.
+  if (t.to_go_size < t.long_to_go_size) {
+    std::swap(t.to_go, t.long_to_go);
+    std::swap(t.to_go_size, t.long_to_go_size);
+  }
+  if (t.move_gain.capacity() < t.long_move_gain.size()) t.move_gain.swap(t.long_move_gain);
   if (build_credits(request, t, deadline) && build_move_gains(t, deadline) && build_to_go(request, t, deadline))
     return true;
   set_memory(t, 2);  // too late: back to memory 2 (its lists are kept), the multipliers as they are

@@ -154,6 +154,9 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   const std::atomic<std::size_t>* first_found = nullptr;
   std::size_t item_index = 0;
   bool abandoned = false;
+  // Called once, at the first poll after this many nodes (a serial search only).
+  std::int64_t progress_nodes = std::numeric_limits<std::int64_t>::max();
+  std::function<void()> on_progress = nullptr;
 
   double nu_before(CellId c, int d) const { return t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + d]; }
   // The two running sums from scratch (after the multipliers changed).
@@ -324,6 +327,10 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // grid): the clock, and in a parallel pass the shared node count and stop.
   void poll() {
     if (Clock::now() > deadline) return stop(PlanStatus::time_limit);
+    if (nodes >= progress_nodes) {
+      progress_nodes = std::numeric_limits<std::int64_t>::max();
+      on_progress();
+    }
     if (first_found && first_found->load(std::memory_order_relaxed) < item_index) stopped = abandoned = true;
     if (!shared) return;
     const std::int64_t total = shared->nodes.fetch_add(nodes - flushed) + (nodes - flushed);
@@ -1084,6 +1091,21 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   };
   const bool parallel_plain =
       edges_from_source > settings_.parallel_plain_edges && edges_from_source <= settings_.serial_plain_edges;
+  // The memory-4 credit lists (when they are not kept from an earlier step) are built on a thread
+  // of their own: from the plain search's kLongListsAfter-th node on when it runs on one thread
+  // (the other cores are idle then; it gives up after warmup_nodes, at least, 1000 by default),
+  // else during the descent at memory 2. The thread stops, its lists left unbuilt, if the step
+  // ends first.
+  constexpr std::int64_t kLongListsAfter = 512;
+  std::jthread long_credits;
+  const auto prepare_long_credits = [&] {
+    if (settings_.credit_memory >= 4 && !long_credits.joinable())
+      long_credits = bnb_bound::prepare_long_memory(request, tables_, settings_.long_memory_max_mb, deadline);
+  };
+  if (!parallel_plain && tables_.threads > 1 && settings_.credit_memory >= 4) {
+    search.progress_nodes = kLongListsAfter;
+    search.on_progress = prepare_long_credits;
+  }
   if (parallel_plain)
     run_passes(deadline);
   else
@@ -1096,11 +1118,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       search.offer_from_root(plan);
       return search.best - J0;
     };
-    // The first such step of a mission builds the memory-4 credit lists on another thread
-    // meanwhile (the descent at memory 2 reads none of them).
-    std::jthread long_credits;
-    if (settings_.credit_memory >= 4)
-      long_credits = bnb_bound::prepare_long_memory(request, tables_, settings_.long_memory_max_mb, search.deadline);
+    search.progress_nodes = std::numeric_limits<std::int64_t>::max();
+    prepare_long_credits();  // (the descent at memory 2 reads none of the lists)
     bnb_bound::tighten(request, tables_, search.best - J0, settings_.tighten_iterations, search.deadline, offer,
                        settings_.warm_multipliers ? std::span<const double>(last_nu_) : std::span<const double>());
     if (settings_.warm_multipliers) last_nu_ = tables_.nu;

@@ -75,9 +75,11 @@ bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point 
 
 // On a thread of its own, when the tables have more than one thread and the memory-4 credit
 // lists are not kept from an earlier step (they depend on the grid and D only) and would fit in
-// max_mb: builds those lists, for lengthen_memory to find done. The caller goes on at memory 2,
-// which reads none of them, and joins the thread (or lets it end) before lengthen_memory.
-// Returns the thread, or none when there is nothing to build.
+// max_mb: builds those lists, then the memory-4 DP and move gain tables (their pages touched),
+// for lengthen_memory to find done. The caller goes on at memory 2, which reads none of them,
+// and joins the thread (or lets it end) before lengthen_memory; a stop request (the jthread's
+// destructor) ends it early, the lists left unbuilt. Returns the thread, or none when there is
+// nothing to build.
 std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
                                  Clock::time_point deadline = Clock::time_point::max());
 

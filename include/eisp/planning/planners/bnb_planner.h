@@ -125,6 +125,11 @@ class BnbPlanner final : public Planner {
     // the first touch of its pages is part of the DP, which watches the clock)
     std::unique_ptr<double[], HugePageDeleter<double>> to_go;  // (in huge pages: huge_pages.h)
     std::size_t to_go_size = 0;
+    // The memory-4 move gains and DP table, their pages touched by prepare_long_memory's thread
+    // while the step goes on at memory 2; lengthen_memory takes them.
+    PageVector<double> long_move_gain;
+    std::unique_ptr<double[], HugePageDeleter<double>> long_to_go;
+    std::size_t long_to_go_size = 0;
     double dp_seconds = 0;  // how long the last DP over to_go took
     // The few high-reward cells: their Lagrange shares and capacity count only while they are
     // still within reach (the others' are kept as running sums by the search).
