@@ -226,7 +226,7 @@ bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Cr
   first.assign(1, 0);
   level.clear();
   for (CellId z = 0; z < grid.size(); ++z) {
-    if ((z & 15) == 0 && (stop.stop_requested() || ((z & 255) == 0 && Clock::now() > deadline))) return false;
+    if (stop.stop_requested() || ((z & 255) == 0 && Clock::now() > deadline)) return false;
     for (int m = 0; m < 4; ++m)
       for (int s = 0; s < slots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
@@ -487,7 +487,7 @@ std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables&
       if (!build_credits(request, slot_count(kLong), t.credit_lists[1], deadline, stop)) return;
       // The memory-4 DP and move gain tables too, their pages touched here (a fresh page's first
       // touch is a fault: 4 KiB pages took ~12 us each on a 2-vCPU VM, ~3 ms per MiB).
-      constexpr std::size_t kChunk = 8192;  // values between two looks at the stop
+      constexpr std::size_t kChunk = 512;  // values between two looks at the stop (a 4 KiB page)
       if (to_go_short) {
         t.long_to_go_size = 0;
         t.long_to_go.reset(static_cast<double*>(allocate_pages(to_go_size * sizeof(double))));
