@@ -37,6 +37,12 @@ constexpr double kTieTolerance = 3e-9;
 constexpr double kOrderTolerance = 1e-11;
 // Subtrees per thread of a parallel pass (more: finer balance, fewer shared table entries).
 constexpr std::size_t kItemsPerThread = 64;
+// Subtrees per thread of the pick after a proof (first_plan). A subtree there is searched by one
+// thread until its first plan, so the subtree that holds the plan is the pick's critical path:
+// smaller ones spread the refutation of the subtrees before it. Measured on two threads (picks
+// of cold first steps, docs/benchmarks.md "Re-run on 0.3.6"): 20x20 spare 40 took 106-132 ms
+// with 64 and 75-83 ms with 256 or 1024; 10x10 spare 26 5.8-7.8, 6.2-6.7 and 16.1-16.6 ms.
+constexpr std::size_t kPickItemsPerThread = 256;
 
 void prepare_seen(const Grid& grid, BnbPlanner::Tables& t) {
   BnbPlanner::SearchState& s = t.state;
@@ -669,13 +675,13 @@ class ParallelPasses {
       others_.push_back(std::move(w));
     }
   }
-  // The subtrees of a pass, deepened until there are enough of them.
-  void split_items(bool plans_as_items) {
+  // The subtrees of a pass, deepened until there are `per_thread` of them per thread.
+  void split_items(bool plans_as_items, std::size_t per_thread) {
     std::size_t previous = 0;
     for (int depth = 1; depth <= kMaxDepth; ++depth) {
       items_.clear();
       main_.split(source_, kNoSlot, J0_, depth, items_, plans_as_items);
-      if (items_.size() >= kItemsPerThread * (others_.size() + 1) || (depth > 1 && items_.size() <= previous)) break;
+      if (items_.size() >= per_thread * (others_.size() + 1) || (depth > 1 && items_.size() <= previous)) break;
       previous = items_.size();
     }
   }
@@ -685,7 +691,7 @@ class ParallelPasses {
   // tables change nothing, and the plan is the one a single thread finds. False when a limit
   // stopped a subtree.
   bool first_plan() {
-    split_items(true);
+    split_items(true, kPickItemsPerThread);
     std::atomic<std::size_t> next = 0, found = items_.size();
     std::atomic<bool> limit = false;
     std::mutex mutex;
@@ -733,7 +739,7 @@ class ParallelPasses {
     return true;
   }
   void pass() {
-    split_items(false);
+    split_items(false, kItemsPerThread);
     Shared shared;
     shared.best = main_.best;
     shared.best_path = main_.best_path;
