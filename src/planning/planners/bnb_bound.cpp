@@ -245,8 +245,11 @@ bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::tim
   return build_credits(request, t.slots, t.credits(), deadline);
 }
 
-// Credits above this are summed on every thread (below it, the threads' hand-offs cost more
-// than they save).
+// Credits above this are summed on every thread. Below it the threads cost more than they save:
+// the DP that follows reads every gain on the calling thread, so the other threads' halves have
+// to move to its core (10x10's 95k credits: the memory-4 descent took 15.0-15.4 ms on one thread
+// and 16.1-19.5 ms on two; 20x20's 497k: 90-92 and 65-68 ms; docs/benchmarks.md "Re-run on
+// 0.3.6").
 constexpr std::size_t kParallelCredits = 1 << 18;
 
 // move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.

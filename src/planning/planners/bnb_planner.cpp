@@ -1108,7 +1108,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (settings_.credit_memory >= 4 && !long_credits.joinable())
       long_credits = bnb_bound::prepare_long_memory(request, tables_, settings_.long_memory_max_mb, deadline);
   };
-  if (!parallel_plain && tables_.threads > 1 && settings_.credit_memory >= 4) {
+  if (!parallel_plain && tables_.threads > 1) {
     search.progress_nodes = kLongListsAfter;
     search.on_progress = prepare_long_credits;
   }
