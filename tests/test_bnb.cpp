@@ -496,6 +496,31 @@ TEST(Bnb, ProvesTheTwentyByTwentyFirstStepWithSpareEnergy30) {
   EXPECT_NEAR(r.objective, 13.001675, 1e-6);
 }
 
+TEST(Bnb, TheMemoryFourDescentEndsAtItsShareOfTheTimeLimit) {
+  // The 10x10 first step with 24 spare moves reaches the memory-4 descent (51 DP solves, well
+  // under a second). A quarter of a 600 s limit is never reached: the default share solves as a
+  // descent without one does, node for node (on one thread, without the early beams, whose
+  // widths depend on the clock). A share of 0 ends the descent before its first DP: the search
+  // then explores another number of nodes and proves the same plan.
+  const auto step = first_step({10, 17 + 24});
+  PlanRequest request = step->request(600);
+  request.threads = 1;
+  const auto solve = [&](double share) {
+    return BnbPlanner({.early_beams = false, .long_memory_share = share}).solve(request);
+  };
+  const PlanResult unlimited = solve(1), quarter = solve(BnbPlanner::Settings{}.long_memory_share), none = solve(0);
+  EXPECT_EQ(BnbPlanner::Settings{}.long_memory_share, 0.25);
+  for (const PlanResult* r : {&unlimited, &quarter, &none}) {
+    test::expect_valid_plan(request, *r);
+    ASSERT_EQ(r->status, PlanStatus::optimal);
+  }
+  EXPECT_EQ(quarter.nodes_explored, unlimited.nodes_explored);
+  EXPECT_EQ(quarter.cells, unlimited.cells);
+  EXPECT_NE(none.nodes_explored, unlimited.nodes_explored);
+  EXPECT_EQ(none.cells, unlimited.cells);
+  EXPECT_NEAR(none.objective, unlimited.objective, 1e-9);
+}
+
 TEST(Bnb, ProvesEveryStepOfALargeMissionWhereOnlyAFewCellsAreWorthAnything) {
   // A generated 32x32 mission with E_kappa = 0: unobserved cells are worth 0 and only the few
   // observed cells near the robot count. Every node's bound used to be the same (what is left

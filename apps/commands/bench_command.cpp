@@ -255,8 +255,21 @@ struct StepStats {
   std::vector<double> gaps;  // (bound - J) / bound per step
 };
 
-// The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `backend`.
-StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps) {
+// A step's result into the mission's stats.
+void count_step(StepStats& st, const PlanResult& r) {
+  st.total_ms += r.solve_ms;
+  st.max_ms = std::max(st.max_ms, r.solve_ms);
+  const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
+  st.gaps.push_back(gap);
+  st.proven += r.proven_optimal();
+  st.within += r.proven_optimal() || gap <= 1e-3;
+}
+// The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `planner`.
+// With `same_states`, that planner solves each step's request too (after the mission's planner
+// on even steps, before it on odd ones), into `*same_stats`: two settings compared on the same
+// states, which a second mission would leave after its first step that ended at the limit.
+StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps,
+                        Planner* same_states = nullptr, StepStats* same_stats = nullptr) {
   Mission mission(scenario);
   StepStats st;
   for (; max_steps == 0 || st.steps < max_steps; ++st.steps) {
@@ -266,15 +279,14 @@ StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit
     PlanRequest request = mission.request(rewards);
     request.time_limit_s = limit;
     request.threads = threads;
+    const bool other_first = same_states && st.steps % 2 == 1;
+    if (other_first) count_step(*same_stats, same_states->solve(request));
     const PlanResult r = planner.solve(request);
-    st.total_ms += r.solve_ms;
-    st.max_ms = std::max(st.max_ms, r.solve_ms);
-    const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
-    st.gaps.push_back(gap);
-    st.proven += r.proven_optimal();
-    st.within += r.proven_optimal() || gap <= 1e-3;
+    count_step(st, r);
+    if (same_states && !other_first) count_step(*same_stats, same_states->solve(request));
     mission.advance(r);
   }
+  if (same_stats) same_stats->steps = st.steps;
   return st;
 }
 StepStats mission_steps(const Scenario& scenario, const std::string& backend, double limit, int threads,
@@ -500,6 +512,12 @@ void bench_large(const BenchArgs& args) {
     print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, "bnb", 1, 0, 0));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
+    // The memory-4 descent's share of a tight limit, on the same states as the default.
+    BnbPlanner by_default, whole_descent({.long_memory_share = 1});
+    StepStats whole;
+    print_mission("32x32 E=128 8 targets", "bnb (the states of the row below)", 1,
+                  mission_steps(s32, by_default, 1, 0, 0, &whole_descent, &whole));
+    print_mission("32x32 E=128 8 targets", "bnb, memory-4 descent to the limit, on those states", 1, whole);
   }
   const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,

@@ -1131,11 +1131,14 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (settings_.warm_multipliers) last_nu_ = tables_.nu;
     if (long_credits.joinable()) long_credits.join();
     // Then credits with a longer memory, the descent going on from the multipliers found (with
-    // a shorter first step: they are close to their best already).
+    // a shorter first step: they are close to their best already), until its share of the limit.
+    const auto long_until =
+        std::min(search.deadline, start + std::chrono::duration_cast<Clock::duration>(
+                                              (deadline - start) * std::clamp(settings_.long_memory_share, 0.0, 1.0)));
     if (settings_.credit_memory >= 4 &&
         bnb_bound::lengthen_memory(request, tables_, settings_.long_memory_max_mb, search.deadline))
-      bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations, search.deadline, offer,
-                         {}, settings_.long_memory_theta);
+      bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations, long_until, offer, {},
+                         settings_.long_memory_theta);
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);
