@@ -55,9 +55,8 @@ class BnbPlanner final : public Planner {
     double long_memory_theta = 1.0;
     // The memory-4 descent ends at this share of the step's time limit (counted from the step's
     // start), so that a tight limit leaves time for the beams and passes that use the bound: on
-    // the 32x32 mission at 1 s per step the descent took ~280 of the 1000 ms, and the passes that
-    // would have proven step 0 got 250 (docs/benchmarks.md, "Re-run on 0.3.7"). Steps that end
-    // before it are unchanged.
+    // the 32x32 mission at 1 s per step the descent took ~280 of step 0's 1000 ms, and the passes
+    // got 250 (docs/design.md 22). Steps that end before it are unchanged.
     double long_memory_share = 0.25;
     double long_memory_max_mb = 512;
   };
