@@ -570,7 +570,7 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t) {
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
                const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start,
-               double first_theta) {
+               double first_theta, std::chrono::steady_clock::time_point restore_by) {
   // Measured on the 10x10..20x20 first steps at spare energy 16..30: patience of 5.
   constexpr int kStall = 5;
   constexpr double kMinTheta = 1e-4;
@@ -586,20 +586,20 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   std::vector<ProductNode> plan;
   // An iteration ends with a DP (and the descent, if it ends above the best, with another one to
   // restore the best multipliers): it starts only if both are expected to end in time.
-  const auto dp_fits = [&](double dps) {
+  const auto dp_fits = [&](double dps, Clock::time_point by) {
     return Clock::now() + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(dps * kDpMargin * t.dp_seconds)) <=
-           deadline;
+           by;
   };
   // A warm start (the last step's multipliers): the descent goes on from there, on the levels
   // still free (not fixed at Delta by the root's view); the cold multipliers stay the best until
   // the warm ones bound lower.
-  if (start.size() == t.nu.size() && dp_fits(3)) {
+  if (start.size() == t.nu.size() && dp_fits(3, deadline)) {
     for (std::size_t i = 0; i < t.nu.size(); ++i)
       if (t.nu[i] < t.delta[i]) t.nu[i] = std::clamp(start[i], 0.0, t.delta[i]);
     rebuild(request, t);
   }
-  for (int it = 0; it < iterations && dp_fits(2); ++it) {
+  for (int it = 0; it < iterations && dp_fits(2, deadline); ++it) {
     const double L = root_bound(request, t, nearest);
     if (L < best - 1e-12) {
       best = L;
@@ -632,7 +632,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   }
   if (t.nu != best_nu) {
     // Without time to restore them, the current multipliers bound just as validly (less tightly).
-    if (!dp_fits(1)) return root_bound(request, t, nearest);
+    if (!dp_fits(1, std::max(deadline, restore_by))) return root_bound(request, t, nearest);
     t.nu = std::move(best_nu);
     rebuild(request, t);
   }

@@ -1138,7 +1138,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (settings_.credit_memory >= 4 &&
         bnb_bound::lengthen_memory(request, tables_, settings_.long_memory_max_mb, search.deadline))
       bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations, long_until, offer, {},
-                         settings_.long_memory_theta);
+                         settings_.long_memory_theta, search.deadline);
     search.recount(request.rewards);
     upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
     search.dive(request.source, kNoSlot, J0);

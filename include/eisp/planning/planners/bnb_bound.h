@@ -107,10 +107,12 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t);
 // `first_theta` is the first Polyak step factor: measured on the 10x10..20x20 first steps at
 // spare energy 16..30, a large first step from the start multipliers (the target is the
 // incumbent's, often well below the optimum), 1 when the descent goes on from multipliers near
-// their best (after lengthen_memory).
+// their best (after lengthen_memory). `restore_by`, when later than `deadline` (the descent's
+// share of a step, not the step's end), is when the restoring must end instead.
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
                const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start = {},
-               double first_theta = 4.0);
+               double first_theta = 4.0,
+               std::chrono::steady_clock::time_point restore_by = std::chrono::steady_clock::time_point::min());
 
 }  // namespace eisp::bnb_bound
