@@ -508,16 +508,15 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
+    // The default drives the mission; the memory-4 descent's share of a tight limit is measured
+    // on its states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
-    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, "bnb", 1, 0, 0));
-    BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
-    print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
-    // The memory-4 descent's share of a tight limit, on the same states as the default.
     BnbPlanner by_default, whole_descent({.long_memory_share = 1});
     StepStats whole;
-    print_mission("32x32 E=128 8 targets", "bnb (the states of the row below)", 1,
-                  mission_steps(s32, by_default, 1, 0, 0, &whole_descent, &whole));
-    print_mission("32x32 E=128 8 targets", "bnb, memory-4 descent to the limit, on those states", 1, whole);
+    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, &whole_descent, &whole));
+    BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
+    print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
+    print_mission("32x32 E=128 8 targets", "bnb, memory-4 descent to the limit, on the states of bnb", 1, whole);
   }
   const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
