@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "eisp/evaluation/scenario_generator.h"
 #include "eisp/planning/coverage.h"
@@ -754,6 +756,113 @@ TEST(Bnb, EqualsBruteForceWithEveryThreadCountInTheParallelPasses) {
       test::expect_same_optimum(brute, bnb, req);
     }
   }
+}
+
+// A random plan of the DAG from `source`: a random successor at every node.
+std::vector<ProductNode> random_plan(const ProductDag& dag, ProductNode source, std::mt19937& rng) {
+  std::vector<ProductNode> plan{source};
+  while (!dag.is_goal(plan.back())) {
+    const auto succ = dag.successors(plan.back());
+    plan.push_back(succ[std::uniform_int_distribution<std::size_t>(0, succ.size() - 1)(rng)]);
+  }
+  return plan;
+}
+
+// Every replacement the window search may make, by brute force: for each window [i, j] of
+// `plan` with j - i <= moves, every walk of at most `moves` moves from plan[i] to the cell of
+// plan[j] with at least its energy left (to a goal node when j ends the plan), then the rest of
+// the plan with the energy saved. Returns the best J of the plans so made.
+double best_window_replacement(const ProductDag& dag, const Coverage& coverage, const std::vector<ProductNode>& plan,
+                               int moves) {
+  const std::size_t n = plan.size() - 1;
+  double best = -std::numeric_limits<double>::infinity();
+  std::vector<ProductNode> walk;
+  for (std::size_t i = 0; i < n; ++i) {
+    {
+      const std::size_t j = std::min(n, i + static_cast<std::size_t>(moves));
+      const CellId target = dag.cell(plan[j]);
+      const int energy = j == n ? 0 : dag.energy(plan[j]);
+      const auto visit = [&](auto& self, ProductNode v) -> void {
+        for (ProductNode w : dag.successors(v)) {
+          if (dag.is_goal(w) && dag.cell(w) != target) continue;
+          walk.push_back(w);
+          if (dag.cell(w) == target && dag.energy(w) >= energy) {
+            std::vector<ProductNode> made(plan.begin(), plan.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+            made.insert(made.end(), walk.begin(), walk.end());
+            const int saved = dag.energy(w) - dag.energy(plan[j]);
+            for (std::size_t k = j + 1; k <= n; ++k)
+              made.push_back(dag.find(dag.cell(plan[k]), dag.energy(plan[k]) + saved));
+            EXPECT_TRUE(valid_plan(dag, plan.front(), made));
+            best = std::max(best, coverage.objective(path_cells(dag, made)));
+          }
+          if (!dag.is_goal(w) && walk.size() < static_cast<std::size_t>(moves)) self(self, w);
+          walk.pop_back();
+        }
+      };
+      visit(visit, plan[i]);
+    }
+  }
+  return best;
+}
+
+TEST(BnbWindows, AnImprovedPlanHasNoBetterWindowByBruteForce) {
+  // Random plans of random worlds (move costs 1-3, so walks can save energy) improved with
+  // windows of 2-4 moves: a valid plan at least as good, at a local optimum that the brute force
+  // over every window confirms.
+  std::mt19937 rng(41);
+  BnbPlanner bnb;
+  int improved = 0, windows = 0;
+  for (int i = 0; i < 300; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 4 + i % 3, 4 + (i / 3) % 3, 8);
+    const ProductNode source = i % 4 == 3 ? some_source(b.dag, rng) : b.dag.source();
+    const PlanRequest request = b.request(source);
+    const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
+    const std::vector<ProductNode> start = random_plan(b.dag, source, rng);
+    const int moves = 2 + i % 3;
+    const BnbPlanner::Improved r = bnb.improve(request, start, moves);
+    ASSERT_TRUE(valid_plan(b.dag, source, r.path));
+    EXPECT_TRUE(r.local_optimum);
+    const double before = coverage.objective(path_cells(b.dag, start));
+    EXPECT_NEAR(r.objective, coverage.objective(path_cells(b.dag, r.path)), 1e-12);
+    EXPECT_GE(r.objective, before - 1e-12);
+    improved += r.objective > before + 1e-9;
+    if (start.size() < 2) continue;
+    ++windows;
+    EXPECT_LE(best_window_replacement(b.dag, coverage, r.path, moves), r.objective * (1 + 1e-9) + 1e-9);
+  }
+  EXPECT_GT(improved, 100);  // many random plans are not local optima (116 of 267 here)
+  EXPECT_GT(windows, 200);
+}
+
+TEST(BnbWindows, OneWindowOverTheWholePlanFindsTheOptimum) {
+  // With windows as long as any plan, the window from the source to the goal is every plan of
+  // the DAG: from a least-energy path, the window search ends at brute force's optimum.
+  std::mt19937 rng(43);
+  BnbPlanner bnb;
+  BruteForcePlanner brute;
+  for (int i = 0; i < 60; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 3 + i % 2, 4, 4);
+    const PlanRequest request = b.request(b.dag.source());
+    const BnbPlanner::Improved r =
+        bnb.improve(request, least_energy_path(b.dag, b.dag.source()), b.dag.energy(b.dag.source()));
+    EXPECT_TRUE(r.local_optimum);
+    EXPECT_NEAR(r.objective, brute.solve(request).objective, 1e-9);
+  }
+}
+
+TEST(BnbWindows, ALimitStopsTheWindowSearchWithAValidPlan) {
+  const auto step = first_step({10, 17 + 20});
+  BnbPlanner bnb;
+  PlanRequest request = step->request(60);
+  request.node_limit = 50;
+  const std::vector<ProductNode> start = least_energy_path(*request.dag, request.source);
+  const BnbPlanner::Improved r = bnb.improve(request, start, 8);
+  EXPECT_FALSE(r.local_optimum);
+  EXPECT_LE(r.nodes, 51);
+  EXPECT_TRUE(valid_plan(*request.dag, request.source, r.path));
+  EXPECT_THROW(bnb.improve(request, std::vector<ProductNode>{request.source}, 8), std::invalid_argument);
 }
 
 TEST(Bnb, IsTheDefaultBackend) {

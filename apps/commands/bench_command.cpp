@@ -371,8 +371,9 @@ void memory_row(const RuntimeCase& c, double limit) {
 void incumbent_row(const RuntimeCase& c, double limit) {
   const auto step = first_step(c);
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
-  for (const bool widen : {true, false}) {
-    const PlanResult r = one_thread(step, {.widening_beams = widen}, limit);
+  const BnbPlanner::Settings settings[] = {{}, {.window_moves = 0}, {.widening_beams = false}};
+  for (const BnbPlanner::Settings& setting : settings) {
+    const PlanResult r = one_thread(step, setting, limit);
     std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * (r.bound - r.objective) / r.bound,
                 std::string(to_string(r.status)).c_str());
   }
@@ -391,9 +392,10 @@ std::vector<RuntimeCase> spare_cases(bool quick, std::initializer_list<std::pair
 // The incumbent and relaxation settings of bnb, each against the default in the same run.
 void bench_settings(const BenchArgs& args) {
   std::printf(
-      "## Incumbents: hard first steps on one thread, widening beams on (default) and off (limit 1 s)\n\n"
-      "| grid | spare | J on | bound on | gap on | status on | J off | bound off | gap off | status off |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n");
+      "## Incumbents: hard first steps on one thread (limit 1 s): the default, without the window search, and "
+      "without the widening phase (its beams and the window search)\n\n"
+      "| grid | spare | J | bound | gap | status | J no window | bound | gap | status | J no widening | bound | gap | "
+      "status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& c : spare_cases(args.quick, {{10, 28}, {10, 30}, {20, 40}, {20, 50}})) incumbent_row(c, 1.0);
   std::printf(
       "\n## Relaxation: hard first steps on one thread, credits of memory 4 (default) and 2 (limit 10 s)\n\n"
@@ -413,6 +415,7 @@ void bench_settings(const BenchArgs& args) {
   const std::pair<const char*, BnbPlanner::Settings> variants[] = {{"default", {}},
                                                                    {"no early beams", {.early_beams = false}},
                                                                    {"no widening beams", {.widening_beams = false}},
+                                                                   {"no window search", {.window_moves = 0}},
                                                                    {"warm multipliers", {.warm_multipliers = true}},
                                                                    {"credit memory 2", {.credit_memory = 2}}};
   for (const auto& [name, settings] : variants) {
@@ -498,8 +501,11 @@ void bench_large(const BenchArgs& args) {
   const int steps = args.quick ? 5 : args.large_steps;
   // The time-limit check: every step's solve_ms <= 1.1 x limit + 5 ms (SPEC §6, time_limit_s).
   const Scenario huge = generate_scenario({200, 200, 800, 6}, 1);
-  const StepStats h = mission_steps(huge, "bnb", 0.5, 0, steps);
+  BnbPlanner huge_default, huge_no_window({.window_moves = 0});
+  StepStats hn;
+  const StepStats h = mission_steps(huge, huge_default, 0.5, 0, steps, &huge_no_window, &hn);
   print_mission("200x200 E=800 6 targets (first steps)", "bnb", 0.5, h);
+  print_mission("200x200 E=800 6 targets (first steps)", "bnb, no window search, on the states of bnb", 0.5, hn);
   const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
   print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
   if (!args.quick) {
@@ -508,17 +514,16 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
-    // The default drives the mission; the memory-4 descent's share of a tight limit is measured
-    // on its states.
+    // The default drives the mission; the window search is measured on its states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
-    BnbPlanner by_default, whole_descent({.long_memory_share = 1});
-    StepStats whole;
-    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, &whole_descent, &whole));
+    BnbPlanner by_default, no_window({.window_moves = 0});
+    StepStats without;
+    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, &no_window, &without));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
-    print_mission("32x32 E=128 8 targets", "bnb, memory-4 descent to the limit, on the states of bnb", 1, whole);
+    print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without);
   }
-  const double worst = std::max({h.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
+  const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
 }

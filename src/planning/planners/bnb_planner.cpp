@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "eisp/planning/horizon.h"
@@ -31,6 +32,14 @@ constexpr double kAspiration = 0.5;
 constexpr double kAspirationLater = 0.25;  // after a failed pass: the optimum is nearer the incumbent
 constexpr double kAspirationMinGap = 2e-3;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+// The least energy of a move (into a free cell), 0 on a grid without free cells.
+int least_move_cost(const Grid& grid) {
+  int least = std::numeric_limits<int>::max();
+  for (CellId x = 0; x < grid.size(); ++x)
+    if (grid.free(x)) least = std::min(least, grid.cost(x));
+  return least == std::numeric_limits<int>::max() ? 0 : least;
+}
 // Plans within this (relative) of the proven optimum are ties, broken by the search's order.
 constexpr double kTieTolerance = 3e-9;
 // Children whose bounds are this near (relative) are visited in the order of the DAG's successors.
@@ -628,6 +637,125 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     offer(plan, plan.front());
     apply(dag.cell(plan.front()));
   }
+  // Window search on the incumbent (best_path, a plan from the root; the root applied, path
+  // {root}): for each node i of it, the stretch to node j = i + `moves` (or the plan's end) is
+  // replaced by the best walk of at most `moves` moves from node i to the cell of node j that
+  // leaves at least node j's energy (when j ends the plan: to a goal node), the rest of the plan
+  // following with the energy saved. A DFS finds it, with the rest of the plan's cells applied (so
+  // J is exact), pruned by the bound (valid here too: the walk and the rest are a path from the
+  // walk's node). The first window, in the plan's order, with a better plan gives the incumbent,
+  // and the sweep starts again on it; the search ends when a sweep finds none (no window of the
+  // incumbent can improve: returns true), at a stop, or at `until` (the search's deadline
+  // meanwhile: at most the step's). `min_cost`: the least energy of a move (a walk needs at least
+  // min_cost x the Manhattan distance). Its nodes count as search nodes.
+  bool refine(int moves, int min_cost, Clock::time_point until) {
+    if (moves < 2 || t.horizon > 0 || best_path.size() < 2) return true;
+    const Clock::time_point deadline_before = deadline;
+    deadline = until;
+    bool local_optimum = false;
+    std::vector<ProductNode> found;
+    while (!stopped) {
+      const std::vector<ProductNode> plan = best_path;
+      if (window_sweep(plan, 0, plan.size() - 1, moves, min_cost, nullptr, found) == kNoWindow) {
+        local_optimum = !stopped;
+        break;
+      }
+      const double old = best;
+      offer_from_root(found);
+      if (!(best > old)) {  // (the walk's J was above best only by rounding)
+        local_optimum = true;
+        break;
+      }
+    }
+    deadline = deadline_before;
+    return local_optimum;
+  }
+  static constexpr std::size_t kNoWindow = std::numeric_limits<std::size_t>::max();
+  // One sweep of the window search over the windows from nodes [lo, hi) of `plan` (a copy of
+  // best_path; the root applied, path {root}): the first of them with a walk above `best`, its
+  // new plan in `found`; kNoWindow if none. With `first` (a sweep on several threads, each over a
+  // part of the windows), it gives up at the windows after *first (an earlier one is found). The
+  // state is left as it was.
+  std::size_t window_sweep(const std::vector<ProductNode>& plan, std::size_t lo, std::size_t hi, int moves,
+                           int min_cost, const std::atomic<std::size_t>* first, std::vector<ProductNode>& found) {
+    const std::size_t n = plan.size() - 1;
+    found.clear();
+    // Window lo: plan[1 .. lo] (after the root) and plan[j .. n] applied, slot that of plan[lo].
+    int slot = kNoSlot;
+    for (std::size_t k = 1; k <= lo; ++k) {
+      slot = t.next(move_direction(dag.cell(plan[k - 1]), dag.cell(plan[k]), t.cols), slot);
+      apply(dag.cell(plan[k]));
+    }
+    std::size_t before = lo + 1;  // plan[1 .. before) is applied
+    std::size_t j = std::min(n, lo + static_cast<std::size_t>(moves));
+    for (std::size_t k = j; k <= n; ++k) apply(dag.cell(plan[k]));
+    std::size_t at = kNoWindow;
+    for (std::size_t i = lo; i < hi && !stopped; ++i) {
+      if (first && first->load(std::memory_order_relaxed) < i) break;
+      if (i > lo) {  // the window moves on by one node: plan[i] joins the part before it
+        slot = t.next(move_direction(dag.cell(plan[i - 1]), dag.cell(plan[i]), t.cols), slot);
+        apply(dag.cell(plan[before++]));
+        if (j < n) undo(dag.cell(plan[j++]));
+      }
+      double J = 0;
+      for (double c : s.current) J += c;
+      Walk walk{
+          dag.cell(plan[j]), j == n ? 0 : dag.energy(plan[j]), min_cost, static_cast<std::size_t>(moves), best, {}, {}};
+      walk_from(walk, plan[i], slot, J);
+      if (walk.best.empty()) continue;
+      // The new plan: the nodes up to the window, the walk, the rest with the energy saved.
+      found.assign(plan.begin(), plan.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      found.insert(found.end(), walk.best.begin(), walk.best.end());
+      const int saved = dag.energy(walk.best.back()) - dag.energy(plan[j]);
+      for (std::size_t k = j + 1; k <= n && found.back() != kNoNode; ++k)
+        found.push_back(dag.find(dag.cell(plan[k]), dag.energy(plan[k]) + saved));
+      if (found.back() == kNoNode) {  // (cannot happen: more energy at a node of the DAG is one too)
+        found.clear();
+        continue;
+      }
+      at = i;
+      break;
+    }
+    for (std::size_t k = j; k <= n; ++k) undo(dag.cell(plan[k]));
+    for (std::size_t k = 1; k < before; ++k) undo(dag.cell(plan[k]));
+    return at;
+  }
+  // A window of the incumbent: walks end at `target` with at least `energy` left (any goal node
+  // when the window ends the plan), in at most `moves` moves; the best one above J `J`.
+  struct Walk {
+    CellId target;
+    int energy;
+    int min_cost;
+    std::size_t moves;
+    double J;
+    std::vector<ProductNode> nodes, best;
+  };
+  void walk_from(Walk& walk, ProductNode v, int slot, double J) {
+    const CellId x = dag.cell(v);
+    for (ProductNode w : dag.successors(v)) {
+      if (stopped || !count_node()) return;
+      const CellId z = dag.cell(w);
+      const bool goal = dag.is_goal(w);
+      if (goal && z != walk.target) continue;  // the goal ends a plan
+      const int distance = std::abs(z / t.cols - walk.target / t.cols) + std::abs(z % t.cols - walk.target % t.cols);
+      if (dag.energy(w) - walk.min_cost * distance < walk.energy) continue;
+      const int after = t.next(move_direction(x, z, t.cols), slot);
+      double ordinary = 0, nu_taken = 0;
+      const double gain = gain_of(z, ordinary, nu_taken);
+      if (!(bound_after(w, after, J + gain, ordinary, nu_taken) > walk.J + 1e-9 * std::max(1.0, std::abs(walk.J))))
+        continue;
+      apply(z);
+      walk.nodes.push_back(w);
+      if (z == walk.target && dag.energy(w) >= walk.energy &&
+          J + gain > walk.J + 1e-9 * std::max(1.0, std::abs(walk.J))) {
+        walk.J = J + gain;
+        walk.best = walk.nodes;
+      }
+      if (!goal && walk.nodes.size() < walk.moves) walk_from(walk, w, after, J + gain);
+      walk.nodes.pop_back();
+      undo(z);
+    }
+  }
   void offer(std::span<const ProductNode> plan, ProductNode source) {
     std::vector<ProductNode> horizon;  // with a horizon, the plan's horizon plan is offered
     if (t.horizon > 0 && valid_plan(dag, source, plan)) plan = horizon = horizon_plan(dag, t.coverage, plan, t.horizon);
@@ -775,6 +903,59 @@ class ParallelPasses {
     // so a test of shared.best > main_.best would keep main's older plan).
     main_.best = shared.best.load();
     main_.best_path = std::move(shared.best_path);
+  }
+
+  // The window search (Search::refine) with each sweep split between the threads, each over a
+  // part of the windows in order: the first window of all with a better plan is taken, the one
+  // a sweep on one thread takes, so the plans are those of one thread until a limit stops it.
+  // Returns whether the incumbent ended at a local optimum.
+  bool refine(int moves, int min_cost, Clock::time_point until) {
+    if (others_.empty()) return main_.refine(moves, min_cost, until);
+    if (moves < 2 || main_.t.horizon > 0 || main_.best_path.size() < 2) return true;
+    const std::size_t threads = others_.size() + 1;
+    const Clock::time_point deadline = main_.deadline;
+    for_each_search([&](Search& w) { w.deadline = until; });
+    bool local_optimum = false;
+    while (!main_.stopped) {
+      const std::vector<ProductNode> plan = main_.best_path;
+      const std::size_t n = plan.size() - 1;
+      Shared shared;
+      shared.best = main_.best;
+      const std::int64_t base = main_.nodes;
+      for_each_search([&](Search& w) { join(w, shared, base); });
+      std::atomic<std::size_t> first = Search::kNoWindow;
+      std::mutex mutex;
+      std::vector<ProductNode> chosen;
+      const auto work = [&](Search& w) {
+        const std::size_t part = &w == &main_ ? 0 : static_cast<std::size_t>(&w - others_.data()) + 1;
+        std::vector<ProductNode> found;
+        const std::size_t at =
+            w.window_sweep(plan, n * part / threads, n * (part + 1) / threads, moves, min_cost, &first, found);
+        if (at != Search::kNoWindow) {
+          const std::lock_guard lock(mutex);
+          if (at < first) {
+            first = at;
+            chosen = std::move(found);
+          }
+        }
+        leave(w, shared);
+      };
+      run(work, base, shared.nodes);
+      main_.stopped = shared.stop.load();
+      main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
+      if (first == Search::kNoWindow) {
+        local_optimum = !main_.stopped;
+        break;
+      }
+      const double old = main_.best;
+      main_.offer_from_root(chosen);
+      if (!(main_.best > old)) {  // (the walk's J was above best only by rounding)
+        local_optimum = true;
+        break;
+      }
+    }
+    for_each_search([&](Search& w) { w.deadline = deadline; });
+    return local_optimum;
   }
 
   // Beam search from the root (applied in main, J0 its coverage): level by level, the `width`
@@ -1027,6 +1208,37 @@ std::size_t widening_beams(Search& search, ProductNode source, const Beam& beam,
 
 }  // namespace
 
+BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<const ProductNode> plan, int moves) {
+  const ProductDag& dag = *request.dag;
+  if (!valid_plan(dag, request.source, plan))
+    throw std::invalid_argument(
+        "BnbPlanner::improve: the plan is not a path of the DAG from its source to a goal node");
+  const auto start = Clock::now();
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
+  tables_.threads = 1;
+  Improved out;
+  out.path.assign(plan.begin(), plan.end());
+  if (!bnb_bound::build(request, tables_, deadline)) {  // (its coverage is then the request's, or none)
+    out.objective =
+        Coverage(*request.grid, request.rewards, request.D, request.lambda).objective(path_cells(dag, out.path));
+    return out;
+  }
+  prepare_seen(*request.grid, tables_);
+  tables_.horizon = 0;
+  Search search{dag, tables_, tables_.state, dag.energy_to_goal(), deadline, request.node_limit, {}, {}};
+  search.offer(plan, request.source);
+  search.recount(request.rewards);
+  search.path.push_back(request.source);
+  search.apply(dag.cell(request.source));
+  out.local_optimum = search.refine(moves, least_move_cost(*request.grid), deadline);
+  search.undo(dag.cell(request.source));
+  out.path = std::move(search.best_path);
+  out.objective = tables_.coverage.objective(path_cells(dag, out.path));
+  out.nodes = search.nodes;
+  return out;
+}
+
 int BnbPlanner::threads_of(const PlanRequest& request) {
   if (request.threads > 0) return request.threads;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -1112,10 +1324,40 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.progress_nodes = kLongListsAfter;
     search.on_progress = prepare_long_credits;
   }
+  // The window search with windows of window_moves moves, then 2 more each time the incumbent
+  // is a local optimum, until `until` (or windows longer than any walk).
+  const auto window_search = [&](Clock::time_point until) {
+    if (tables_.horizon > 0) return;  // (its plans are horizon plans)
+    const int min_cost = least_move_cost(*request.grid);
+    const int longest = dag.energy(request.source) / std::max(1, min_cost);
+    for (int moves = settings_.window_moves; moves >= 2 && moves <= longest + 2 && !search.stopped; moves += 2) {
+      ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+      const bool local_optimum = parallel.refine(moves, min_cost, until);
+      parallel_nodes += parallel.parallel;
+      longest_nodes += parallel.longest;
+      if (!local_optimum) break;
+    }
+    if (search.stopped && search.status == PlanStatus::time_limit && Clock::now() <= deadline) search.stopped = false;
+  };
+  // On a DAG too large for the Lagrangian stage (the plain search ends at its limit), the window
+  // search gets the last window_share of the limit: on 200x200 E=800 at 0.5 s, the plain search's
+  // J did not change from 3/4 of the limit to the limit, and the window search raised it by 20-40%.
+  const bool huge =
+      edges_from_source > settings_.serial_plain_edges && settings_.window_moves >= 2 && request.horizon == 0;
+  if (huge)
+    search.deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                  (deadline - start) * (1 - std::clamp(settings_.window_share, 0.0, 1.0)));
   if (parallel_plain)
     run_passes(deadline);
   else
     search.passes(request.source, J0, upper);
+  if (huge && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
+    search.deadline = deadline;
+    search.stopped = false;
+    window_search(deadline);
+    if (!search.stopped || search.status != PlanStatus::node_limit) search.status = PlanStatus::time_limit;
+    search.stopped = true;  // the plain search did not end: its open bound stays
+  }
   if (parallel_plain && !search.stopped) pick();
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
     search.resume();
@@ -1165,7 +1407,9 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
-      widening_beams(search, request.source, beam, start + (deadline - start) * 3 / 4, next_width);
+      // Then (window search) windows of the incumbent re-planned exactly, until 3/4 of the limit.
+      widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
+      window_search(start + (deadline - start) * 3 / 4);
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "eisp/planning/coverage.h"
@@ -59,6 +60,14 @@ class BnbPlanner final : public Planner {
     // got 250 (docs/design.md 22). Steps that end before it are unchanged.
     double long_memory_share = 0.25;
     double long_memory_max_mb = 512;
+    // A step not proven in half its limit: after the widening beams (to 5/8 of it), the window
+    // search (improve, below) with windows of window_moves moves, then 2 more each time the
+    // incumbent is a local optimum, until 3/4 of the limit; then the passes go on. Below 2: none.
+    int window_moves = 8;
+    // On a DAG with more edges from the source than serial_plain_edges (the plain search ends at
+    // the limit, and there is no Lagrangian stage), the window search gets this last share of the
+    // limit, from the plain search's incumbent.
+    double window_share = 0.25;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -79,6 +88,21 @@ class BnbPlanner final : public Planner {
   static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
   explicit BnbPlanner(Settings settings) : settings_(settings) {}
+
+  // The window search on its own: `plan`, a plan from request.source, is improved until no
+  // stretch of at most `moves` moves of it, between its nodes i < j, can be replaced by a better
+  // walk of at most `moves` moves from node i to the cell of node j that leaves at least node j's
+  // energy (when j is the goal node: to a goal node), the rest of the plan following with the
+  // energy saved; or until the request's time or node limit. Each better plan found is taken at
+  // once and the sweep starts again on it. Runs on one thread. Throws std::invalid_argument when
+  // `plan` is not a plan of the request's DAG from its source.
+  struct Improved {
+    std::vector<ProductNode> path;
+    double objective = 0;        // J of path
+    bool local_optimum = false;  // no window of path can improve (false: a limit stopped it)
+    std::int64_t nodes = 0;      // search nodes (a walk's move each)
+  };
+  Improved improve(const PlanRequest& request, std::span<const ProductNode> plan, int moves);
 
   std::string_view name() const override { return "bnb"; }
   bool plans_horizons() const override { return true; }
