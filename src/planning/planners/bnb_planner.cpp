@@ -1182,8 +1182,8 @@ PlanResult untimely_result(const PlanRequest& request, const Coverage& coverage)
 // Beams of growing width (4x each) from `width` until `until` (or the largest a beam may be:
 // it keeps every partial plan it extended, width x depth entries, at most about 2^21), or, if
 // `while_improving`, until one does not improve the incumbent. Used when the first beam is done
-// (early beams) and when the passes have not proven the step in half its time (then the passes
-// go on to the limit). Returns the width of the next beam: the one `until` stopped, or the one
+// (early beams) and when the passes have not proven the step in half its time (then the window
+// search, and the passes to the limit). Returns the width of the next beam: the one `until` stopped, or the one
 // after the last.
 template <class Beam>
 std::size_t widening_beams(Search& search, ProductNode source, const Beam& beam, Clock::time_point until,
@@ -1340,8 +1340,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (search.stopped && search.status == PlanStatus::time_limit && Clock::now() <= deadline) search.stopped = false;
   };
   // On a DAG too large for the Lagrangian stage (the plain search ends at its limit), the window
-  // search gets the last window_share of the limit: on 200x200 E=800 at 0.5 s, the plain search's
-  // J did not change from 3/4 of the limit to the limit, and the window search raised it by 20-40%.
+  // search gets the last window_share of the limit: on the 200x200 E=800 mission at 0.5 s it
+  // raised J by 18-37% at steps 13-19 (docs/benchmarks.md, "Re-run on 0.3.8").
   const bool huge =
       edges_from_source > settings_.serial_plain_edges && settings_.window_moves >= 2 && request.horizon == 0;
   if (huge)
@@ -1407,7 +1407,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
-      // Then (window search) windows of the incumbent re-planned exactly, until 3/4 of the limit.
+      // Widening beams until 5/8 of the limit, then the window search until 3/4.
       widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
       window_search(start + (deadline - start) * 3 / 4);
       search.open_bound = upper;  // the floors the passes proved are in upper

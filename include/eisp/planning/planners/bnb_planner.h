@@ -40,7 +40,7 @@ class BnbPlanner final : public Planner {
     // ended with (the rewards change near the robot only), not from 0.
     bool warm_multipliers = false;
     // A step the passes have not proven in half its time limit: beams of growing width improve
-    // the incumbent until three quarters of it, then the passes go on.
+    // the incumbent until 5/8 of it, then the window search until 3/4, then the passes go on.
     bool widening_beams = true;
     // Right after the first beam: beams of growing width (4x, 16x ...) for as long as the step
     // has taken so far. The search proves most hard steps soon once it has their optimum.
