@@ -170,6 +170,30 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
   EXPECT_GE(r.bound, r.objective);
 }
 
+TEST(Bnb, ANodeLimitHoldsAndIsSpentInFullOnEveryThreadCount) {
+  // 10x10 spare 26 takes ~120k-160k nodes to prove. Below that, the step stops at its limit
+  // (after its parallel passes, whatever the thread count): not earlier (a pass must not shrink
+  // the budget of the next one), and never later than a poll's worth of nodes per thread, also
+  // when the proof comes first and the tie-break search (on every thread) takes the rest.
+  const auto step = first_step(RuntimeCase::with_spare(10, 26));
+  for (std::int64_t limit : {60000, 100000, 120000, 150000}) {
+    for (int threads : {1, 2, 4}) {
+      SCOPED_TRACE(std::to_string(limit) + " nodes, " + std::to_string(threads) + " threads");
+      BnbPlanner bnb;
+      PlanRequest req = step->request(60);
+      req.node_limit = limit;
+      req.threads = threads;
+      const PlanResult r = bnb.solve(req);
+      test::expect_valid_plan(req, r);
+      EXPECT_LE(r.nodes_explored, limit + 64 * threads) << to_string(r.status);
+      if (r.status == PlanStatus::node_limit) {
+        EXPECT_GE(r.nodes_explored, limit - 64 * threads);
+      }
+      EXPECT_GE(r.bound, r.objective);
+    }
+  }
+}
+
 TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {
   // The optimum as warm start and a node limit of 0: it is returned, unproven. (Warm starts that
   // keep the optimum: the contract suite, for every backend.)

@@ -786,7 +786,7 @@ void in_lockstep(WorkerPool& pool, std::size_t threads, const Work& work, const 
 class ParallelPasses {
  public:
   ParallelPasses(Search& main, std::vector<BnbPlanner::SearchState>& states, int threads, ProductNode source, double J0)
-      : main_(main), source_(source), J0_(J0) {
+      : main_(main), main_limit_(main.node_limit), source_(source), J0_(J0) {
     states.resize(static_cast<std::size_t>(threads - 1));
     for (auto& st : states) {
       st.count = main.s.count;
@@ -803,10 +803,13 @@ class ParallelPasses {
       others_.push_back(std::move(w));
     }
   }
-  // The subtrees of a pass, deepened until there are `per_thread` of them per thread.
+  // The subtrees of a pass, deepened until there are `per_thread` of them per thread, or until
+  // the next depth could take main past its node limit (a split walks the tree above its depth
+  // again, about 6 nodes per subtree of the depth before, and does not stop at the limit).
   void split_items(bool plans_as_items, std::size_t per_thread) {
     std::size_t previous = 0;
     for (int depth = 1; depth <= kMaxDepth; ++depth) {
+      if (depth > 1 && main_.nodes + 6 * static_cast<std::int64_t>(items_.size()) > main_.node_limit) break;
       items_.clear();
       main_.split(source_, kNoSlot, J0_, depth, items_, plans_as_items);
       if (items_.size() >= per_thread * (others_.size() + 1) || (depth > 1 && items_.size() <= previous)) break;
@@ -828,12 +831,13 @@ class ParallelPasses {
     const std::int64_t base = main_.nodes;
     std::atomic<std::int64_t> nodes = 0;
     // Each search set up here, before the threads start (main's own fields last: the others read
-    // them).
+    // them). The threads count their nodes alone here: each gets its part of the nodes left.
+    const std::int64_t left = (main_.node_limit - base) / static_cast<std::int64_t>(others_.size() + 1);
     for_each_search([&](Search& w) {
       w.floor = main_.floor;
       w.stop_at_first = true;
       w.nodes = 0;
-      w.node_limit = main_.node_limit - base;
+      w.node_limit = left;
       w.s.seen.next_generation();
       if (!others_.empty()) w.first_found = &found;
     });
@@ -1116,7 +1120,7 @@ class ParallelPasses {
   // totals; main's node limit, which work may change, is restored.
   template <class Work>
   void run(const Work& work, std::int64_t base, const std::atomic<std::int64_t>& explored) {
-    const std::int64_t main_limit = main_.node_limit;
+    const std::int64_t main_limit = main_limit_;
     main_.t.pool->run(static_cast<int>(others_.size()) + 1,
                       [&](int i) { work(i == 0 ? main_ : others_[static_cast<std::size_t>(i) - 1]); });
     tally(base, main_limit, explored.load());
@@ -1154,6 +1158,7 @@ class ParallelPasses {
   }
 
   Search& main_;
+  std::int64_t main_limit_;  // main's node limit (a run lowers it by the nodes before it, then restores it)
   ProductNode source_;
   double J0_;
   std::vector<Search> others_;
