@@ -170,30 +170,6 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
   EXPECT_GE(r.bound, r.objective);
 }
 
-TEST(Bnb, ANodeLimitHoldsAndIsSpentInFullOnEveryThreadCount) {
-  // 10x10 spare 26 takes ~120k-160k nodes to prove. Below that, the step stops at its limit
-  // (after its parallel passes, whatever the thread count): not earlier (a pass must not shrink
-  // the budget of the next one), and never later than a poll's worth of nodes per thread, also
-  // when the proof comes first and the tie-break search (on every thread) takes the rest.
-  const auto step = first_step(RuntimeCase::with_spare(10, 26));
-  for (std::int64_t limit : {60000, 100000, 120000, 150000}) {
-    for (int threads : {1, 2, 4}) {
-      SCOPED_TRACE(std::to_string(limit) + " nodes, " + std::to_string(threads) + " threads");
-      BnbPlanner bnb;
-      PlanRequest req = step->request(60);
-      req.node_limit = limit;
-      req.threads = threads;
-      const PlanResult r = bnb.solve(req);
-      test::expect_valid_plan(req, r);
-      EXPECT_LE(r.nodes_explored, limit + 64 * threads) << to_string(r.status);
-      if (r.status == PlanStatus::node_limit) {
-        EXPECT_GE(r.nodes_explored, limit - 64 * threads);
-      }
-      EXPECT_GE(r.bound, r.objective);
-    }
-  }
-}
-
 TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {
   // The optimum as warm start and a node limit of 0: it is returned, unproven. (Warm starts that
   // keep the optimum: the contract suite, for every backend.)
@@ -679,7 +655,11 @@ TEST(Bnb, ALimitedStepReturnsTheBestPlanItsSearchFound) {
   // Steps stopped by a node limit in the passes after the Lagrangian stage, on 1, 2 and 4
   // threads: the plan returned is the incumbent the search ended with, also when the calling
   // thread found it (it used to raise its J but return the plan from before the pass, on any
-  // thread count: 10x10 first steps with 22-28 spare moves).
+  // thread count: 10x10 first steps with 22-28 spare moves). The limit holds: never more than a
+  // poll's worth of nodes per thread past it, also when the proof comes first and the tie-break
+  // search on every thread takes the rest (spare 26 at 120k nodes on 4 threads ended at 131.9k
+  // before 0.3.8), and all of it is spent when the step stops there (a pass must not shrink the
+  // budget of the next one).
   int limited = 0;
   for (int spare : {22, 24, 26, 28}) {
     const auto step = first_step({10, 17 + spare});
@@ -694,6 +674,11 @@ TEST(Bnb, ALimitedStepReturnsTheBestPlanItsSearchFound) {
         const PlanResult r = bnb.solve(req);
         test::expect_valid_plan(req, r);
         EXPECT_NEAR(r.objective, bnb.search_best(), 1e-9);
+        EXPECT_LE(r.nodes_explored, limit + 64 * threads) << to_string(r.status);
+        if (r.status == PlanStatus::node_limit) {
+          EXPECT_GE(r.nodes_explored, limit - 64 * threads);
+        }
+        EXPECT_GE(r.bound, r.objective);
         limited += r.status == PlanStatus::node_limit;
       }
   }

@@ -648,27 +648,31 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // incumbent can improve: returns true), at a stop, or at `until` (the search's deadline
   // meanwhile: at most the step's). `min_cost`: the least energy of a move (a walk needs at least
   // min_cost x the Manhattan distance). Its nodes count as search nodes.
-  bool refine(int moves, int min_cost, Clock::time_point until) {
-    if (moves < 2 || t.horizon > 0 || best_path.size() < 2) return true;
+  bool refine(const Grid& grid, int moves, int min_cost, Clock::time_point until) {
     const Clock::time_point deadline_before = deadline;
     deadline = until;
-    bool local_optimum = false;
+    const bool local_optimum =
+        refine_with(moves, [&](const std::vector<ProductNode>& plan, std::vector<ProductNode>& found) {
+          return window_sweep(grid, plan, 0, plan.size() - 1, moves, min_cost, nullptr, found);
+        });
+    deadline = deadline_before;
+    return local_optimum;
+  }
+  // The sweeps of refine: sweep(plan, found) searches the windows of `plan` (a copy of
+  // best_path) and returns the first with a better plan (in `found`), or kNoWindow. Returns
+  // whether the incumbent ended at a local optimum.
+  template <class Sweep>
+  bool refine_with(int moves, const Sweep& sweep) {
+    if (moves < 2 || t.horizon > 0 || best_path.size() < 2) return true;
     std::vector<ProductNode> found;
     while (!stopped) {
       const std::vector<ProductNode> plan = best_path;
-      if (window_sweep(plan, 0, plan.size() - 1, moves, min_cost, nullptr, found) == kNoWindow) {
-        local_optimum = !stopped;
-        break;
-      }
+      if (sweep(plan, found) == kNoWindow) return !stopped;
       const double old = best;
       offer_from_root(found);
-      if (!(best > old)) {  // (the walk's J was above best only by rounding)
-        local_optimum = true;
-        break;
-      }
+      if (!(best > old)) return true;  // (the walk's J was above best only by rounding)
     }
-    deadline = deadline_before;
-    return local_optimum;
+    return false;
   }
   static constexpr std::size_t kNoWindow = std::numeric_limits<std::size_t>::max();
   // One sweep of the window search over the windows from nodes [lo, hi) of `plan` (a copy of
@@ -676,8 +680,9 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // new plan in `found`; kNoWindow if none. With `first` (a sweep on several threads, each over a
   // part of the windows), it gives up at the windows after *first (an earlier one is found). The
   // state is left as it was.
-  std::size_t window_sweep(const std::vector<ProductNode>& plan, std::size_t lo, std::size_t hi, int moves,
-                           int min_cost, const std::atomic<std::size_t>* first, std::vector<ProductNode>& found) {
+  std::size_t window_sweep(const Grid& grid, const std::vector<ProductNode>& plan, std::size_t lo, std::size_t hi,
+                           int moves, int min_cost, const std::atomic<std::size_t>* first,
+                           std::vector<ProductNode>& found) {
     const std::size_t n = plan.size() - 1;
     found.clear();
     // Window lo: plan[1 .. lo] (after the root) and plan[j .. n] applied, slot that of plan[lo].
@@ -699,8 +704,14 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       }
       double J = 0;
       for (double c : s.current) J += c;
-      Walk walk{
-          dag.cell(plan[j]), j == n ? 0 : dag.energy(plan[j]), min_cost, static_cast<std::size_t>(moves), best, {}, {}};
+      Walk walk{grid,
+                dag.cell(plan[j]),
+                j == n ? 0 : dag.energy(plan[j]),
+                min_cost,
+                static_cast<std::size_t>(moves),
+                best,
+                {},
+                {}};
       walk_from(walk, plan[i], slot, J);
       if (walk.best.empty()) continue;
       // The new plan: the nodes up to the window, the walk, the rest with the energy saved.
@@ -723,6 +734,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // A window of the incumbent: walks end at `target` with at least `energy` left (any goal node
   // when the window ends the plan), in at most `moves` moves; the best one above J `J`.
   struct Walk {
+    const Grid& grid;
     CellId target;
     int energy;
     int min_cost;
@@ -737,8 +749,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       const CellId z = dag.cell(w);
       const bool goal = dag.is_goal(w);
       if (goal && z != walk.target) continue;  // the goal ends a plan
-      const int distance = std::abs(z / t.cols - walk.target / t.cols) + std::abs(z % t.cols - walk.target % t.cols);
-      if (dag.energy(w) - walk.min_cost * distance < walk.energy) continue;
+      if (dag.energy(w) - walk.min_cost * walk.grid.manhattan(z, walk.target) < walk.energy) continue;
       const int after = t.next(move_direction(x, z, t.cols), slot);
       double ordinary = 0, nu_taken = 0;
       const double gain = gain_of(z, ordinary, nu_taken);
@@ -913,51 +924,39 @@ class ParallelPasses {
   // part of the windows in order: the first window of all with a better plan is taken, the one
   // a sweep on one thread takes, so the plans are those of one thread until a limit stops it.
   // Returns whether the incumbent ended at a local optimum.
-  bool refine(int moves, int min_cost, Clock::time_point until) {
-    if (others_.empty()) return main_.refine(moves, min_cost, until);
-    if (moves < 2 || main_.t.horizon > 0 || main_.best_path.size() < 2) return true;
+  bool refine(const Grid& grid, int moves, int min_cost, Clock::time_point until) {
+    if (others_.empty()) return main_.refine(grid, moves, min_cost, until);
     const std::size_t threads = others_.size() + 1;
     const Clock::time_point deadline = main_.deadline;
     for_each_search([&](Search& w) { w.deadline = until; });
-    bool local_optimum = false;
-    while (!main_.stopped) {
-      const std::vector<ProductNode> plan = main_.best_path;
-      const std::size_t n = plan.size() - 1;
-      Shared shared;
-      shared.best = main_.best;
-      const std::int64_t base = main_.nodes;
-      for_each_search([&](Search& w) { join(w, shared, base); });
-      std::atomic<std::size_t> first = Search::kNoWindow;
-      std::mutex mutex;
-      std::vector<ProductNode> chosen;
-      const auto work = [&](Search& w) {
-        const std::size_t part = &w == &main_ ? 0 : static_cast<std::size_t>(&w - others_.data()) + 1;
-        std::vector<ProductNode> found;
-        const std::size_t at =
-            w.window_sweep(plan, n * part / threads, n * (part + 1) / threads, moves, min_cost, &first, found);
-        if (at != Search::kNoWindow) {
-          const std::lock_guard lock(mutex);
-          if (at < first) {
-            first = at;
-            chosen = std::move(found);
-          }
-        }
-        leave(w, shared);
-      };
-      run(work, base, shared.nodes);
-      main_.stopped = shared.stop.load();
-      main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
-      if (first == Search::kNoWindow) {
-        local_optimum = !main_.stopped;
-        break;
-      }
-      const double old = main_.best;
-      main_.offer_from_root(chosen);
-      if (!(main_.best > old)) {  // (the walk's J was above best only by rounding)
-        local_optimum = true;
-        break;
-      }
-    }
+    const bool local_optimum =
+        main_.refine_with(moves, [&](const std::vector<ProductNode>& plan, std::vector<ProductNode>& chosen) {
+          const std::size_t n = plan.size() - 1;
+          Shared shared;
+          shared.best = main_.best;
+          const std::int64_t base = main_.nodes;
+          for_each_search([&](Search& w) { join(w, shared, base); });
+          std::atomic<std::size_t> first = Search::kNoWindow;
+          std::mutex mutex;
+          const auto work = [&](Search& w) {
+            const std::size_t part = &w == &main_ ? 0 : static_cast<std::size_t>(&w - others_.data()) + 1;
+            std::vector<ProductNode> found;
+            const std::size_t at = w.window_sweep(grid, plan, n * part / threads, n * (part + 1) / threads, moves,
+                                                  min_cost, &first, found);
+            if (at != Search::kNoWindow) {
+              const std::lock_guard lock(mutex);
+              if (at < first) {
+                first = at;
+                chosen = std::move(found);
+              }
+            }
+            leave(w, shared);
+          };
+          run(work, base, shared.nodes);
+          main_.stopped = shared.stop.load();
+          main_.status = main_.stopped ? shared.status.load() : PlanStatus::optimal;
+          return first.load();
+        });
     for_each_search([&](Search& w) { w.deadline = deadline; });
     return local_optimum;
   }
@@ -1224,9 +1223,9 @@ BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<c
   tables_.threads = 1;
   Improved out;
   out.path.assign(plan.begin(), plan.end());
-  if (!bnb_bound::build(request, tables_, deadline)) {  // (its coverage is then the request's, or none)
-    out.objective =
-        Coverage(*request.grid, request.rewards, request.D, request.lambda).objective(path_cells(dag, out.path));
+  // (build sets the request's coverage first, also when it runs out of time)
+  if (!bnb_bound::build(request, tables_, deadline)) {
+    out.objective = tables_.coverage.objective(path_cells(dag, out.path));
     return out;
   }
   prepare_seen(*request.grid, tables_);
@@ -1236,7 +1235,7 @@ BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<c
   search.recount(request.rewards);
   search.path.push_back(request.source);
   search.apply(dag.cell(request.source));
-  out.local_optimum = search.refine(moves, least_move_cost(*request.grid), deadline);
+  out.local_optimum = search.refine(*request.grid, moves, least_move_cost(*request.grid), deadline);
   search.undo(dag.cell(request.source));
   out.path = std::move(search.best_path);
   out.objective = tables_.coverage.objective(path_cells(dag, out.path));
@@ -1337,7 +1336,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const int longest = dag.energy(request.source) / std::max(1, min_cost);
     for (int moves = settings_.window_moves; moves >= 2 && moves <= longest + 2 && !search.stopped; moves += 2) {
       ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
-      const bool local_optimum = parallel.refine(moves, min_cost, until);
+      const bool local_optimum = parallel.refine(*request.grid, moves, min_cost, until);
       parallel_nodes += parallel.parallel;
       longest_nodes += parallel.longest;
       if (!local_optimum) break;

@@ -90,9 +90,9 @@ class BnbPlanner final : public Planner {
   explicit BnbPlanner(Settings settings) : settings_(settings) {}
 
   // The window search on its own: `plan`, a plan from request.source, is improved until no
-  // stretch of at most `moves` moves of it, between its nodes i < j, can be replaced by a better
-  // walk of at most `moves` moves from node i to the cell of node j that leaves at least node j's
-  // energy (when j is the goal node: to a goal node), the rest of the plan following with the
+  // stretch of it from a node i to node j = i + `moves` (or to its goal node) can be replaced by a
+  // better walk of at most `moves` moves from node i to the cell of node j that leaves at least
+  // node j's energy (when j is the goal node: to a goal node), the rest of the plan following with the
   // energy saved; or until the request's time or node limit. Each better plan found is taken at
   // once and the sweep starts again on it. Runs on one thread. Throws std::invalid_argument when
   // `plan` is not a plan of the request's DAG from its source.
