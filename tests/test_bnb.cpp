@@ -293,6 +293,54 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) {
   expect_any_multipliers_bound_every_plan(true);
 }
 
+TEST(BnbBound, AMemoryFourDescentOnLentTablesIsTheOneInPlace) {
+  // The descent beside the beams (lend_descent, then lengthen_memory and tighten on the lent
+  // tables, then take_descent) ends with the multipliers, bound and DP table of the same descent
+  // on the step's own tables, on two steps of one planner's tables (the second reuses the buffers
+  // the first gave back); while it runs, the step's memory-2 tables stay as they were.
+  const auto step = first_step(RuntimeCase::with_spare(8, 16));
+  const PlanRequest request = step->request(600);
+  BnbPlanner::Tables in_place, kept, lent;
+  kept.threads = lent.threads = in_place.threads = 1;
+  const auto descend = [&](BnbPlanner::Tables& t) {
+    ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+    bnb_bound::tighten(
+        request, t, 0.0, 20, std::chrono::steady_clock::time_point::max(),
+        [](std::span<const ProductNode>) { return 0.0; }, {}, 1.0);
+  };
+  bnb_bound::build(request, in_place);
+  descend(in_place);
+  const std::size_t source = static_cast<std::size_t>(request.source) * 85;
+  for (int round = 0; round < 2; ++round) {
+    SCOPED_TRACE("step " + std::to_string(round));
+    bnb_bound::build(request, kept);
+    const std::vector<double> nu2 = kept.nu;
+    const double bound2 = bnb_bound::root_bound(request, kept);
+    bnb_bound::lend_descent(request, kept, lent);
+    EXPECT_TRUE(kept.credit_lists[1].level.empty());  // (lent)
+    descend(lent);
+    EXPECT_EQ(kept.slots, 5);
+    EXPECT_EQ(kept.nu, nu2);
+    EXPECT_EQ(bnb_bound::root_bound(request, kept), bound2);
+    bnb_bound::take_descent(kept, lent, true);
+    EXPECT_EQ(kept.slots, 85);
+    EXPECT_EQ(kept.nu, in_place.nu);
+    EXPECT_EQ(bnb_bound::root_bound(request, kept), bnb_bound::root_bound(request, in_place));
+    EXPECT_LT(bnb_bound::root_bound(request, kept), bound2);
+    EXPECT_EQ(kept.credit_lists[1].level, in_place.credit_lists[1].level);
+    for (int s = 0; s < 85; ++s) ASSERT_EQ(kept.to_go[source + s], in_place.to_go[source + s]) << "slot " << s;
+    EXPECT_EQ(kept.move_gain.size(), in_place.move_gain.size());
+  }
+  // A descent that did not lengthen (not taken) leaves the step at memory 2, its lists back.
+  bnb_bound::build(request, kept);
+  const double bound2 = bnb_bound::root_bound(request, kept);
+  bnb_bound::lend_descent(request, kept, lent);
+  bnb_bound::take_descent(kept, lent, false);
+  EXPECT_EQ(kept.slots, 5);
+  EXPECT_EQ(bnb_bound::root_bound(request, kept), bound2);
+  EXPECT_EQ(kept.credit_lists[1].level, in_place.credit_lists[1].level);
+}
+
 TEST(BnbBound, SlotsOfAMemoryOfFourNameTheLastThreeMoves) {
   // From the root: S (2), S, E (1): the slot holds E + 4 S + 16 S = 41 after the 21 slots of
   // fewer moves; a fourth move N (0) drops the oldest S: N + 4 E + 16 S = 36.
@@ -590,36 +638,45 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
   // The first beam (early beams off: theirs is a time budget) after the Lagrangian stage, its
   // levels' plans split between the threads: the nodes it counts and the best plan it completes
   // are the same for 1, 2 and 4 threads, on first steps of 8x8-12x12 grids with 14-24 spare
-  // moves. A width of 3, so that the width decides which plans go on.
+  // moves. A width of 3, so that the width decides which plans go on. The same with the first
+  // beam at memory 2 too (beam_before_descent: on several threads beside the memory-4 descent,
+  // on one before it).
   int completed = 0;
-  for (const auto& [n, spare] : {std::pair{8, 14}, {9, 16}, {10, 18}, {10, 22}, {12, 20}, {12, 24}}) {
-    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
-    const auto step = first_step({n, 2 * n - 3 + spare});
-    std::int64_t nodes = 0;
-    double best = 0;
-    for (int threads : {1, 2, 4}) {
-      BnbPlanner bnb({.warmup_nodes = 0, .warmup_per_edge = 0, .beam_width = 3, .early_beams = false});
-      PlanRequest req = step->request(120);
-      req.threads = threads;
-      ASSERT_EQ(bnb.solve(req).status, PlanStatus::optimal);
-      EXPECT_GT(bnb.beams_nodes(), 0);
-      if (threads == 1) {
-        nodes = bnb.beams_nodes();
-        best = bnb.beams_best();
-        completed += best > -std::numeric_limits<double>::infinity();
-      } else {
-        EXPECT_EQ(bnb.beams_nodes(), nodes) << threads << " threads";
-        EXPECT_EQ(bnb.beams_best(), best) << threads << " threads";
+  for (const bool before_descent : {false, true}) {
+    for (const auto& [n, spare] : {std::pair{8, 14}, {9, 16}, {10, 18}, {10, 22}, {12, 20}, {12, 24}}) {
+      SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare) +
+                   (before_descent ? ", a beam before the descent" : ""));
+      const auto step = first_step({n, 2 * n - 3 + spare});
+      std::int64_t nodes = 0;
+      double best = 0;
+      for (int threads : {1, 2, 4}) {
+        BnbPlanner bnb({.warmup_nodes = 0,
+                        .warmup_per_edge = 0,
+                        .beam_width = 3,
+                        .early_beams = false,
+                        .beam_before_descent = before_descent});
+        PlanRequest req = step->request(120);
+        req.threads = threads;
+        ASSERT_EQ(bnb.solve(req).status, PlanStatus::optimal);
+        EXPECT_GT(bnb.beams_nodes(), 0);
+        if (threads == 1) {
+          nodes = bnb.beams_nodes();
+          best = bnb.beams_best();
+          completed += best > -std::numeric_limits<double>::infinity();
+        } else {
+          EXPECT_EQ(bnb.beams_nodes(), nodes) << threads << " threads";
+          EXPECT_EQ(bnb.beams_best(), best) << threads << " threads";
+        }
       }
     }
   }
-  EXPECT_GE(completed, 1);
+  EXPECT_GE(completed, 2);
 }
 
 TEST(Bnb, ThreadsShareSubtreesAndKeepTheOptimumAndAnAdmissibleBound) {
   // First steps whose passes take 10^5-10^6 nodes: on 2 and 4 threads the passes hand subtrees
   // to idle threads (work sharing), the proven plan is the one thread's, and with a node limit
-  // that stops the passes midway (subtrees still queued) the bound stays above the optimum.
+  // that stops the search early (subtrees still queued) the bound stays above the optimum.
   std::int64_t shared = 0;
   for (const auto& [n, spare] : {std::pair{10, 24}, {10, 26}, {12, 26}}) {
     SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
@@ -639,7 +696,9 @@ TEST(Bnb, ThreadsShareSubtreesAndKeepTheOptimumAndAnAdmissibleBound) {
       EXPECT_EQ(r.path, proven.path);
       EXPECT_NEAR(r.objective, proven.objective, 1e-9);
       shared += bnb.shared_subtrees();
-      for (const std::int64_t limit : {proven.nodes_explored / 4, proven.nodes_explored / 2}) {
+      // (limits of this count's own search: the early beams' widths follow the clock, so the
+      // nodes of a step vary, and much more under a sanitizer's timing)
+      for (const std::int64_t limit : {r.nodes_explored / 8, r.nodes_explored / 4}) {
         req.node_limit = limit;
         const PlanResult stopped = bnb.solve(req);
         EXPECT_EQ(stopped.status, PlanStatus::node_limit) << limit;

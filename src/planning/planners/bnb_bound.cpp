@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <limits>
 #include <thread>
+#include <utility>
 
 namespace eisp::bnb_bound {
 
@@ -532,6 +533,62 @@ bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double m
   set_memory(t, 2);  // too late: back to memory 2 (its lists are kept), the multipliers as they are
   rebuild(request, t);
   return false;
+}
+
+void lend_descent(const PlanRequest& request, BnbPlanner::Tables& t, BnbPlanner::Tables& descent) {
+  // The memory-4 buffers go with the descent. When the step's own DP table is the larger (kept
+  // from an earlier step's memory 4), its memory-2 values move into the smaller one and the
+  // larger goes: a fresh table would cost the descent a first touch of every page.
+  const std::size_t live = static_cast<std::size_t>(request.dag->node_count()) * t.slots;
+  if (t.long_to_go_size < t.to_go_size && t.long_to_go_size >= live) {
+    std::copy(t.to_go.get(), t.to_go.get() + live, t.long_to_go.get());
+    std::swap(t.to_go, t.long_to_go);
+    std::swap(t.to_go_size, t.long_to_go_size);
+  }
+  if (t.long_move_gain.capacity() < t.move_gain.capacity()) {
+    t.long_move_gain.assign(t.move_gain.begin(), t.move_gain.end());
+    t.move_gain.swap(t.long_move_gain);
+  }
+  descent.to_go = std::move(t.long_to_go);
+  descent.to_go_size = std::exchange(t.long_to_go_size, 0);
+  descent.move_gain = std::move(t.long_move_gain);
+  t.long_move_gain.clear();
+  for (int m = 0; m < 2; ++m) std::swap(descent.credit_lists[m], t.credit_lists[m]);
+  descent.D = t.D;
+  descent.cols = t.cols;
+  descent.coverage = t.coverage;
+  descent.state.nearest.assign(t.state.nearest.size(), static_cast<std::int8_t>(t.D + 1));
+  descent.delta = t.delta;
+  descent.nu = t.nu;
+  descent.nu_prefix = t.nu_prefix;
+  descent.slots = t.slots;
+  descent.slot_after = t.slot_after;
+  descent.dp_seconds = t.dp_seconds;
+  descent.threads = 1;
+}
+
+void take_descent(BnbPlanner::Tables& t, BnbPlanner::Tables& descent, bool lengthened) {
+  for (int m = 0; m < 2; ++m) std::swap(descent.credit_lists[m], t.credit_lists[m]);
+  if (lengthened) {
+    // The step's memory-2 buffers become the next memory-4 descent's spares.
+    t.long_to_go = std::move(t.to_go);
+    t.long_to_go_size = std::exchange(t.to_go_size, 0);
+    t.long_move_gain = std::move(t.move_gain);
+    t.move_gain.clear();
+    t.to_go = std::move(descent.to_go);
+    t.to_go_size = std::exchange(descent.to_go_size, 0);
+    t.move_gain = std::move(descent.move_gain);
+    t.nu.swap(descent.nu);
+    t.nu_prefix.swap(descent.nu_prefix);
+    t.slots = descent.slots;
+    t.slot_after.swap(descent.slot_after);
+    t.dp_seconds = descent.dp_seconds;
+  } else {
+    t.long_to_go = std::move(descent.to_go);
+    t.long_to_go_size = std::exchange(descent.to_go_size, 0);
+    t.long_move_gain = std::move(descent.move_gain);
+  }
+  descent.move_gain.clear();
 }
 
 bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {

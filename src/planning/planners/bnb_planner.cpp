@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -798,8 +799,10 @@ class ParallelPasses {
  public:
   ParallelPasses(Search& main, std::vector<BnbPlanner::SearchState>& states, int threads, ProductNode source, double J0)
       : main_(main), main_limit_(main.node_limit), source_(source), J0_(J0) {
-    states.resize(static_cast<std::size_t>(threads - 1));
-    for (auto& st : states) {
+    // (states are kept for other runs with more threads: their tables keep their memory)
+    if (states.size() < static_cast<std::size_t>(threads - 1)) states.resize(static_cast<std::size_t>(threads - 1));
+    for (std::size_t i = 0; i + 1 < static_cast<std::size_t>(threads); ++i) {
+      BnbPlanner::SearchState& st = states[i];
       st.count = main.s.count;
       st.nearest = main.s.nearest;
       st.current = main.s.current;
@@ -1381,26 +1384,70 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const auto long_until =
         std::min(search.deadline, start + std::chrono::duration_cast<Clock::duration>(
                                               (deadline - start) * std::clamp(settings_.long_memory_share, 0.0, 1.0)));
-    if (settings_.credit_memory >= 4 &&
-        bnb_bound::lengthen_memory(request, tables_, settings_.long_memory_max_mb, search.deadline))
-      bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations, long_until, offer, {},
-                         settings_.long_memory_theta, search.deadline);
-    search.recount(request.rewards);
-    upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
-    search.dive(request.source, kNoSlot, J0);
+    // The first beam runs twice, at memory 2 before the memory-4 descent and at memory 4 after it:
+    // the two bounds rank partial plans differently, and either can find the better plan (on the
+    // 10x10 spare-26 first step the memory-4 beam, 21.212 against 21.095; on 20x20 spare 40 the
+    // memory-2 one, the optimum, 14.228 against 14.214). On several threads the descent runs on
+    // a thread of its own, on descent_, beside the memory-2 beam on the others; its plans are
+    // offered when it is done, in the order it found them.
+    const bool long_memory = settings_.credit_memory >= 4;
+    const bool two_beams = long_memory && settings_.beam_before_descent && tables_.horizon == 0 && !search.stopped;
+    const bool beside = two_beams && tables_.threads > 1;
+    int beam_threads = tables_.threads;
     const auto beam = [&](std::size_t width) {
-      ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
+      ParallelPasses parallel(search, workers_, beam_threads, request.source, J0);
       const std::int64_t before = search.nodes;
       beams_best_ = std::max(beams_best_, parallel.beam(width));
       beams_nodes_ += search.nodes - before;
       parallel_nodes += parallel.parallel;
       longest_nodes += parallel.longest;
     };
-    // Beams for the incumbent (they make full plans: not with a horizon). The first, then (early
-    // beams) wider ones while they improve it, for as long as the step has taken so far.
     const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
+    if (two_beams) search.recount(request.rewards);  // (of the multipliers the memory-2 descent left)
+    // The descent (on `t`: tables_, or descent_ on its own thread) starts from the incumbent
+    // before the beam, and its plans are offered after it, so that it is the same either way.
+    bool lengthened = false;
+    std::vector<std::vector<ProductNode>> descent_plans;
+    const auto descend = [&, target = search.best - J0, until = search.deadline](BnbPlanner::Tables& t) {
+      double known = target;
+      const auto collect = [&](std::span<const ProductNode> plan) {
+        descent_plans.emplace_back(plan.begin(), plan.end());
+        return known = std::max(known, t.coverage.objective(path_cells(dag, plan)) - J0);
+      };
+      lengthened = long_memory && bnb_bound::lengthen_memory(request, t, settings_.long_memory_max_mb, until);
+      if (lengthened)
+        bnb_bound::tighten(request, t, known, settings_.long_memory_iterations, std::min(long_until, until), collect,
+                           {}, settings_.long_memory_theta, until);
+    };
+    if (beside) {
+      bnb_bound::lend_descent(request, tables_, descent_);
+      std::exception_ptr error;
+      std::jthread descent([&] {
+        try {
+          descend(descent_);
+        } catch (...) {
+          error = std::current_exception();  // (rethrown on the step's thread)
+        }
+      });
+      --beam_threads;
+      beam(width);
+      descent.join();
+      beam_threads = tables_.threads;
+      bnb_bound::take_descent(tables_, descent_, lengthened);
+      if (error) std::rethrow_exception(error);
+    } else {
+      if (two_beams) beam(width);
+      descend(tables_);
+    }
+    for (const auto& plan : descent_plans) search.offer_from_root(plan);
+    search.recount(request.rewards);
+    upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
+    if (!search.stopped) search.dive(request.source, kNoSlot, J0);
+    // Beams for the incumbent (they make full plans: not with a horizon). The first (again, at
+    // memory 4), then (early beams) wider ones while they improve it, for as long as the step
+    // has taken so far.
     std::size_t next_width = 4 * width;
-    if (tables_.horizon == 0) beam(width);
+    if (tables_.horizon == 0 && (!two_beams || lengthened)) beam(width);
     if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
       const auto now = Clock::now();
       next_width =

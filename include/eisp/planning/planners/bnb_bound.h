@@ -89,6 +89,15 @@ std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables&
 bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
                      Clock::time_point deadline = Clock::time_point::max());
 
+// The memory-4 descent on a thread of its own, beside a search that goes on with `t`'s tables
+// at memory 2 (which it reads, and which the descent must not change): lend_descent gives
+// `descent` what lengthen_memory and tighten read (copies of the multipliers, the root's view and
+// the memory-2 DP time; the credit lists and the memory-4 buffers themselves, which the search
+// does not read), to run at one thread. take_descent then gives them back, and, when `lengthened`
+// (the descent's lengthen_memory returned true), moves the descent's memory-4 bound into `t`.
+void lend_descent(const PlanRequest& request, BnbPlanner::Tables& t, BnbPlanner::Tables& descent);
+void take_descent(BnbPlanner::Tables& t, BnbPlanner::Tables& descent, bool lengthened);
+
 // Rebuilds the tables that depend on the multipliers nu (after they changed); false (the DP's
 // table unusable) when `deadline` passed first.
 bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());

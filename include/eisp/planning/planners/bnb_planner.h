@@ -60,6 +60,9 @@ class BnbPlanner final : public Planner {
     // got 250 (docs/design.md 22). Steps that end before it are unchanged.
     double long_memory_share = 0.25;
     double long_memory_max_mb = 512;
+    // The first beam runs at memory 2 too, before the memory-4 descent (on several threads,
+    // beside it: the descent runs on a thread of its own, the beam on the others).
+    bool beam_before_descent = true;
     // A step not proven in half its limit: after the widening beams (to 5/8 of it), the window
     // search (improve, below) with windows of window_moves moves, then 2 more each time the
     // incumbent is a local optimum, until 3/4 of the limit; then the passes go on. Below 2: none.
@@ -176,6 +179,7 @@ class BnbPlanner final : public Planner {
  private:
   Settings settings_;
   Tables tables_;
+  Tables descent_;                    // the memory-4 descent's, beside the beam (Settings::beam_before_descent)
   std::vector<SearchState> workers_;  // the other threads' states, kept between steps
   std::vector<double> last_nu_;       // the multipliers the last Lagrangian stage ended with
   std::int64_t critical_nodes_ = 0;
