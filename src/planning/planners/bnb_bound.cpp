@@ -386,7 +386,7 @@ bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_
     t.to_go_size = size;
   }
   bool done = true;
-  if (t.threads > 1 && static_cast<std::int64_t>(dag.node_count() - request.source) * t.slots > kParallelDpWork) {
+  if (parallel_dp(request, t, t.slots)) {
     done = parallel_to_go(dag, t, request.source, t.threads, deadline);
   } else {
     for (ProductNode last = dag.node_count(); last > request.source && done; last -= 4096) {
@@ -533,6 +533,11 @@ bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double m
   set_memory(t, 2);  // too late: back to memory 2 (its lists are kept), the multipliers as they are
   rebuild(request, t);
   return false;
+}
+
+bool parallel_dp(const PlanRequest& request, const BnbPlanner::Tables& t, int slots) {
+  return t.threads > 1 &&
+         static_cast<std::int64_t>(request.dag->node_count() - request.source) * slots > kParallelDpWork;
 }
 
 void lend_descent(const PlanRequest& request, BnbPlanner::Tables& t, BnbPlanner::Tables& descent) {

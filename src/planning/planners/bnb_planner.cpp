@@ -1387,12 +1387,15 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     // The first beam runs twice, at memory 2 before the memory-4 descent and at memory 4 after it:
     // the two bounds rank partial plans differently, and either can find the better plan (on the
     // 10x10 spare-26 first step the memory-4 beam, 21.212 against 21.095; on 20x20 spare 40 the
-    // memory-2 one, the optimum, 14.228 against 14.214). On several threads the descent runs on
-    // a thread of its own, on descent_, beside the memory-2 beam on the others; its plans are
-    // offered when it is done, in the order it found them.
+    // memory-2 one, the optimum, 14.228 against 14.214). The memory-2 beam's plan is held back
+    // until the early beams are done, so that they run as without it (they go on while they
+    // improve the incumbent). On several threads, when the memory-4 DP runs on one, the descent
+    // runs on a thread of its own, on descent_, beside the memory-2 beam on the others; its plans
+    // are offered when it is done, in the order it found them.
     const bool long_memory = settings_.credit_memory >= 4;
     const bool two_beams = long_memory && settings_.beam_before_descent && tables_.horizon == 0 && !search.stopped;
-    const bool beside = two_beams && tables_.threads > 1;
+    const bool beside =
+        two_beams && tables_.threads > 1 && !bnb_bound::parallel_dp(request, tables_, bnb_bound::slot_count(4));
     int beam_threads = tables_.threads;
     const auto beam = [&](std::size_t width) {
       ParallelPasses parallel(search, workers_, beam_threads, request.source, J0);
@@ -1404,6 +1407,17 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     };
     const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
     if (two_beams) search.recount(request.rewards);  // (of the multipliers the memory-2 descent left)
+    std::vector<ProductNode> held;                   // the memory-2 beam's plan, if it was better
+    const auto held_beam = [&] {
+      const double before = search.best;
+      std::vector<ProductNode> incumbent = search.best_path;
+      beam(width);
+      if (search.best > before) {
+        held = std::move(search.best_path);
+        search.best = before;
+        search.best_path = std::move(incumbent);
+      }
+    };
     // The descent (on `t`: tables_, or descent_ on its own thread) starts from the incumbent
     // before the beam, and its plans are offered after it, so that it is the same either way.
     bool lengthened = false;
@@ -1430,13 +1444,13 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
         }
       });
       --beam_threads;
-      beam(width);
+      held_beam();
       descent.join();
       beam_threads = tables_.threads;
       bnb_bound::take_descent(tables_, descent_, lengthened);
       if (error) std::rethrow_exception(error);
     } else {
-      if (two_beams) beam(width);
+      if (two_beams) held_beam();
       descend(tables_);
     }
     for (const auto& plan : descent_plans) search.offer_from_root(plan);
@@ -1454,6 +1468,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
           widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);
       if (!search.stopped) search.resume();
     }
+    if (!held.empty()) search.offer_from_root(held);
     if (search.stopped) search.open_bound = upper;
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline);

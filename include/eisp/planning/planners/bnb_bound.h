@@ -89,6 +89,9 @@ std::jthread prepare_long_memory(const PlanRequest& request, BnbPlanner::Tables&
 bool lengthen_memory(const PlanRequest& request, BnbPlanner::Tables& t, double max_mb,
                      Clock::time_point deadline = Clock::time_point::max());
 
+// Whether a DP of `slots` slots per node runs on t.threads threads (on a large DAG) or on one.
+bool parallel_dp(const PlanRequest& request, const BnbPlanner::Tables& t, int slots);
+
 // The memory-4 descent on a thread of its own, beside a search that goes on with `t`'s tables
 // at memory 2 (which it reads, and which the descent must not change): lend_descent gives
 // `descent` what lengthen_memory and tighten read (copies of the multipliers, the root's view and
