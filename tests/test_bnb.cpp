@@ -649,6 +649,7 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
       const auto step = first_step({n, 2 * n - 3 + spare});
       std::int64_t nodes = 0;
       double best = 0;
+      std::vector<ProductNode> plan;
       for (int threads : {1, 2, 4}) {
         BnbPlanner bnb({.warmup_nodes = 0,
                         .warmup_per_edge = 0,
@@ -657,15 +658,18 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
                         .beam_before_descent = before_descent});
         PlanRequest req = step->request(120);
         req.threads = threads;
-        ASSERT_EQ(bnb.solve(req).status, PlanStatus::optimal);
+        const PlanResult r = bnb.solve(req);
+        ASSERT_EQ(r.status, PlanStatus::optimal);
         EXPECT_GT(bnb.beams_nodes(), 0);
         if (threads == 1) {
           nodes = bnb.beams_nodes();
           best = bnb.beams_best();
+          plan = r.path;
           completed += best > -std::numeric_limits<double>::infinity();
         } else {
           EXPECT_EQ(bnb.beams_nodes(), nodes) << threads << " threads";
           EXPECT_EQ(bnb.beams_best(), best) << threads << " threads";
+          EXPECT_EQ(r.path, plan) << threads << " threads";  // the proven plan too
         }
       }
     }
