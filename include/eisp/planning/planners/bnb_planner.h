@@ -62,10 +62,8 @@ class BnbPlanner final : public Planner {
     double long_memory_max_mb = 512;
     // The first beam runs at memory 2 too, before the memory-4 descent (on several threads, when
     // the memory-4 DP runs on one, beside it: the descent on a thread of its own, the beam on the
-    // others), its plan held back until the early beams are done. Off: on the bench's hard steps
-    // it helped 20x20 spare 40 and the threads' speed-up, and cost 10x10 spare 28 its proof at
-    // 10 s and, in one run, 32x32 steps within 0.1% (docs/design.md 24).
-    bool beam_before_descent = false;
+    // others), its plan held back until the early beams are done (docs/design.md 24).
+    bool beam_before_descent = true;
     // A step not proven in half its limit: after the widening beams (to 5/8 of it), the window
     // search (improve, below) with windows of window_moves moves, then 2 more each time the
     // incumbent is a local optimum, until 3/4 of the limit; then the passes go on. Below 2: none.
