@@ -170,6 +170,32 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
   EXPECT_GE(r.bound, r.objective);
 }
 
+TEST(Bnb, AGapToleranceEndsAHardStepOnceItsPlanIsProvenWithinIt) {
+  // 10x10 spare 22 (docs/benchmarks.md: ~180k nodes to prove): with a tolerance of 1% the step
+  // ends within it, in fewer nodes, J within 1% of the optimum, for 1 and 2 threads.
+  const auto step = first_step(RuntimeCase::with_spare(10, 22));
+  BnbPlanner exact_planner;
+  PlanRequest req = step->request(60);
+  req.threads = 1;
+  const PlanResult exact = exact_planner.solve(req);
+  ASSERT_EQ(exact.status, PlanStatus::optimal);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    BnbPlanner bnb;
+    PlanRequest within = req;
+    within.threads = threads;
+    within.gap_tolerance = 0.01;
+    const PlanResult r = bnb.solve(within);
+    test::expect_valid_plan(within, r);
+    EXPECT_EQ(r.status, PlanStatus::within_gap);
+    EXPECT_FALSE(r.proven_optimal());
+    EXPECT_GE(r.bound, exact.objective - 1e-9);
+    EXPECT_LE(r.bound - r.objective, 0.01 * r.bound + 1e-9);
+    EXPECT_GE(r.objective, 0.99 * exact.objective);
+    EXPECT_LT(r.nodes_explored, exact.nodes_explored / 2);
+  }
+}
+
 TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {
   // The optimum as warm start and a node limit of 0: it is returned, unproven. (Warm starts that
   // keep the optimum: the contract suite, for every backend.)

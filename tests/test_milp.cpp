@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/planning/planners/brute_force_planner.h"
 #include "eisp/planning/planners/milp_planner.h"
 #include "test_support.h"
@@ -144,6 +145,25 @@ TEST(Milp, TimeLimitReturnsAValidPathAndAnHonestBound) {
     EXPECT_FALSE(r.proven_optimal());
   }
   EXPECT_NEAR(r.objective, Coverage(in.grid, in.rewards, in.D, in.lambda).objective(r.cells), 1e-12);
+}
+
+TEST(Milp, AGapToleranceIsPassedToCbcAndItsBoundKeptHonest) {
+  // CBC may end within the tolerance with the incumbent as its reported bound: the bound given
+  // is then at least J / (1 - tolerance), and the step is never called optimal.
+  const Instance in = larger_instance(6, 6, 7);
+  BnbPlanner bnb;  // (equal to CBC and brute force: tests/test_bnb.cpp, the contract suite)
+  MilpPlanner milp;
+  const PlanResult exact = bnb.solve(in.request(in.dag.source(), 60));
+  ASSERT_EQ(exact.status, PlanStatus::optimal);
+  const double want = exact.objective;
+  PlanRequest req = in.request(in.dag.source(), 60);
+  req.gap_tolerance = 0.05;
+  const PlanResult r = milp.solve(req);
+  test::expect_valid_plan(req, r);
+  EXPECT_EQ(r.status, PlanStatus::within_gap);
+  EXPECT_GE(r.bound, want - 1e-6);
+  EXPECT_GE(r.bound, r.objective / 0.95 - 1e-9);
+  EXPECT_GE(r.objective, 0.95 * want - 1e-6);
 }
 
 TEST(Milp, NoTimeAtAllFallsBackOrKeepsTheWarmStart) {

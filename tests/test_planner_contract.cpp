@@ -3,6 +3,7 @@
 // for 1, 2 and 4 search threads.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "eisp/planning/planner.h"
@@ -137,6 +138,55 @@ TEST_P(PlannerContract, WarmStartsKeepTheOptimumAndInvalidOnesAreIgnored) {
       test::expect_valid_plan(with, got);
       EXPECT_EQ(got.status, PlanStatus::optimal);
       EXPECT_NEAR(got.objective, want.objective, 1e-6);
+    }
+  }
+}
+
+TEST_P(PlannerContract, AGapToleranceIsKeptAndAnOptimumClaimedIsTheOptimum) {
+  // With a gap tolerance a step may end unproven: then bound >= the optimum and J within the
+  // tolerance of the bound; a step still called optimal has the optimum.
+  auto& planner = planner_;
+  std::mt19937 rng(23);
+  int within = 0;
+  for (const double tolerance : {0.02, 0.2}) {
+    for (int i = 0; i < 40; ++i) {
+      SCOPED_TRACE("tolerance " + std::to_string(tolerance) + ", instance " + std::to_string(i));
+      const test::BuiltInstance b = test::random_built(rng, 4, 4, 4);
+      const auto& [t, dag] = b;
+      PlanRequest req = with_threads(b.request(dag.source()));
+      req.gap_tolerance = tolerance;
+      const PlanResult r = planner->solve(req);
+      std::vector<CellId> cells;
+      const double want = enumerate_best(t, dag, dag.source(), cells);
+      test::expect_valid_plan(req, r);
+      ASSERT_TRUE(r.status == PlanStatus::optimal || r.status == PlanStatus::within_gap) << to_string(r.status);
+      EXPECT_GE(r.bound, want - 1e-6);
+      EXPECT_LE(r.bound - r.objective, tolerance * r.bound + 1e-6);
+      EXPECT_GE(r.objective, (1 - tolerance) * want - 1e-6);
+      if (r.status == PlanStatus::optimal) {
+        EXPECT_NEAR(r.objective, want, 1e-6);
+      }
+      within += r.status == PlanStatus::within_gap;
+    }
+  }
+  // The enumeration is exact; the others end within the tolerance on some instances.
+  if (GetParam().name == "brute")
+    EXPECT_EQ(within, 0);
+  else
+    EXPECT_GT(within, 0);
+}
+
+TEST_P(PlannerContract, AGapToleranceOutsideItsRangeIsRefusedByName) {
+  std::mt19937 rng(5);
+  const test::BuiltInstance b = test::random_built(rng, 3, 3, 3);
+  for (const double tolerance : {-0.1, 1.0, std::nan("")}) {
+    PlanRequest req = with_threads(b.request(b.dag.source()));
+    req.gap_tolerance = tolerance;
+    try {
+      planner_->solve(req);
+      ADD_FAILURE() << "gap tolerance " << tolerance << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "planner.gap_tolerance");
     }
   }
 }

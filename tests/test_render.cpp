@@ -11,6 +11,8 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "eisp/input_error.h"
 #include "eisp/render/colour_map.h"
@@ -32,11 +34,22 @@ const std::string kPooledTrace = std::string(EISP_TEST_DATA) + "/trace_pooled.js
 const std::string kImgName = "<img src=x onerror=\"document.body.dataset.pwned=1\">";
 const std::string kScriptName = "<script>document.body.dataset.pwned=3</script>";
 
+// The scratch folders of this test binary, removed when it exits.
+struct ScratchDirs {
+  std::vector<fs::path> made;
+  ~ScratchDirs() {
+    std::error_code ignored;  // (a folder already gone is fine)
+    for (const fs::path& dir : made) fs::remove_all(dir, ignored);
+  }
+};
+
 fs::path scratch_dir(const std::string& name) {
+  static ScratchDirs dirs;
   // The pid keeps concurrent runs of the suite (parallel ctest, two build trees) apart.
   const fs::path dir = fs::temp_directory_path() / ("eisp_test_render_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  dirs.made.push_back(dir);
   return dir;
 }
 

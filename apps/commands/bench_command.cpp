@@ -262,7 +262,7 @@ void count_step(StepStats& st, const PlanResult& r) {
   const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
   st.gaps.push_back(gap);
   st.proven += r.proven_optimal();
-  st.within += r.proven_optimal() || gap <= 1e-3;
+  st.within += r.proven_optimal() || gap <= 1e-3 + 1e-9;  // (slack for a within_gap step's rounding)
 }
 // The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `planner`.
 // With `same_states`, that planner solves each step's request too (after the mission's planner
@@ -522,6 +522,9 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
     print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without);
+    Scenario s32_gap = s32;  // a mission of its own: its steps end once within 0.1% (docs/design.md 25)
+    s32_gap.planner.gap_tolerance = 1e-3;
+    print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001", 1, mission_steps(s32_gap, "bnb", 1, 0, 0));
   }
   const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,

@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(robot_loop LANGUAGES CXX)
 
-find_package(eisp 0.3 CONFIG REQUIRED)
+find_package(eisp 0.4 CONFIG REQUIRED)
 
 add_executable(robot_loop main.cpp)
 target_compile_features(robot_loop PRIVATE cxx_std_20)

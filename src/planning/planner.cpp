@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "eisp/planning/planner_options.h"
 #include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/planning/planners/brute_force_planner.h"
 #include "eisp/planning/planners/milp_planner.h"
@@ -17,6 +18,8 @@ std::string_view to_string(PlanStatus status) {
       return "time_limit";
     case PlanStatus::node_limit:
       return "node_limit";
+    case PlanStatus::within_gap:
+      return "within_gap";
     case PlanStatus::fallback:
       return "fallback";
   }
@@ -44,6 +47,13 @@ std::vector<CellId> path_cells(const ProductDag& dag, std::span<const ProductNod
 InputError horizon_refused(std::string_view backend) {
   return InputError("planner.horizon",
                     "the " + std::string(backend) + " backend plans the full problem only: use bnb or brute, or 0");
+}
+
+double checked_gap_tolerance(const PlanRequest& request) {
+  for (const NumericOption& option : numeric_options())
+    if (std::string_view(option.key) == "gap_tolerance")
+      check_option(option, request.gap_tolerance, "planner.gap_tolerance");
+  return request.gap_tolerance;
 }
 
 std::vector<ProductNode> least_energy_path(const ProductDag& dag, ProductNode source) {

@@ -13,7 +13,7 @@ namespace eisp {
 
 namespace {
 
-const std::array<NumericOption, 13> kOptions = {{
+const std::array<NumericOption, 14> kOptions = {{
     {"lambda", "discount of a reward seen from distance d: lambda^d", &PlannerOptions::lambda, 0.0, false, 1.0, false,
      false},
     {"exploration_reward", "reward r_eps of an observed cell that can hold no target",
@@ -33,6 +33,10 @@ const std::array<NumericOption, 13> kOptions = {{
      "bnb, brute: plan the next H moves exactly, then a fixed greedy completion to the goal (docs/design.md); 0 = "
      "the full plan",
      &PlannerOptions::horizon, 0.0, true, 1e9, true, true},
+    {"gap_tolerance",
+     "bnb, milp: a planning step may end once its plan is proven within this fraction of its bound (bound - J <= "
+     "gap_tolerance x bound; status within_gap); 0 = prove every step optimal",
+     &PlannerOptions::gap_tolerance, 0.0, true, 1.0, false, false},
     {"reserve_services",
      "eisp-adaptive: the coverage plan leaves energy for this many of the cheapest services unspent (while there "
      "is that much to spare)",

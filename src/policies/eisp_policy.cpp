@@ -27,6 +27,7 @@ PlanRequest PlanningPolicy::request_from(ProductNode source, const std::vector<d
   r.node_limit = static_cast<std::int64_t>(scenario.planner.node_limit);
   r.threads = static_cast<int>(scenario.planner.threads);
   r.horizon = static_cast<int>(scenario.planner.horizon);
+  r.gap_tolerance = scenario.planner.gap_tolerance;
   // The rest of the previous step's plan is still a valid plan from here.
   if (!rest_of_plan_.empty() && rest_of_plan_.front() == source) r.warm_start = rest_of_plan_;
   return r;

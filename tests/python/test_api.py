@@ -125,6 +125,18 @@ def test_mission_state_follows_the_trace(binary, mars_path, mars, tmp_path):
     assert m.environment() == trace["environment"]
 
 
+def test_a_gap_tolerance_reaches_the_planner(mars):
+    # The keyword is the registry's planner.gap_tolerance: steps may end within it (not optimal).
+    steps = [s for s in eisp.run(mars, gap_tolerance=0.5)["steps"] if s["plan"] is not None]
+    statuses = {s["status"] for s in steps}
+    assert "within_gap" in statuses and statuses <= {"optimal", "within_gap"}
+    for s in steps:
+        assert s["bound"] - s["objective"] <= 0.5 * s["bound"] + 1e-9
+        assert s["proven_optimal"] == (s["status"] == "optimal")
+    with pytest.raises(eisp.InputError, match=r"^gap_tolerance: 1 is outside \[0, 1\)"):
+        eisp.run(mars, gap_tolerance=1)
+
+
 def test_step_gives_the_trace_records(mars):
     trace = eisp.run(mars)
     m = eisp.Mission(mars)

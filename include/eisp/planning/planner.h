@@ -22,6 +22,7 @@ enum class PlanStatus {
   optimal,     // the plan is proven optimal
   time_limit,  // stopped at the time limit; best plan found returned
   node_limit,  // stopped at the node limit; best plan found returned
+  within_gap,  // proven within the request's gap tolerance of its bound (bnb, milp), not optimal
   fallback,    // no plan found in time: a least-energy path to the goal was returned
 };
 std::string_view to_string(PlanStatus status);
@@ -45,6 +46,9 @@ struct PlanRequest {
   // followed by the fixed completion of eisp/planning/horizon.h; `objective` is the exact J of the
   // whole plan, `bound` and "optimal" are then of this horizon problem. 0 = the full plan.
   int horizon = 0;
+  // Relative gap tolerance: a backend may end a step once (bound - J) <= gap_tolerance x bound,
+  // with status within_gap (so J >= (1 - gap_tolerance) x the optimum). 0 = prove optimality.
+  double gap_tolerance = 0;
 };
 
 struct PlanResult {
@@ -73,6 +77,9 @@ class Planner {
 
 // The error of a backend asked for a horizon it does not plan (names planner.horizon).
 InputError horizon_refused(std::string_view backend);
+// The request's gap tolerance, checked against its option's range (else InputError naming
+// planner.gap_tolerance: a request made by a caller, not read from a scenario, may hold anything).
+double checked_gap_tolerance(const PlanRequest& request);
 
 // Backends by name: "bnb" (default), "milp", "brute" (exhaustive, tiny instances only).
 std::unique_ptr<Planner> make_planner(std::string_view name);

@@ -21,6 +21,7 @@ struct PlannerOptions {
   double node_limit = 1e12;             // search nodes per planning step (bnb)
   double threads = 0;                   // search threads (bnb), 0 = every core
   double horizon = 0;                   // moves planned exactly before the fixed completion (0 = all)
+  double gap_tolerance = 0;             // bnb, milp: a step may end once proven within this gap
   double reserve_services = 1;          // eisp-adaptive: cheapest services the plan's moves leave energy for
   std::string backend = "bnb";          // planner backend name
   std::string policy = "eisp";          // who decides (SPEC §7)

@@ -153,6 +153,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   std::vector<ProductNode> best_path;
   double best = kNegInf;
   double open_bound = kNegInf;  // max bound of the subtrees left unexplored at a stop
+  double gap_tolerance = 0;     // PlanRequest::gap_tolerance
   std::int64_t nodes = 0;
   PlanStatus status = PlanStatus::optimal;
   bool stopped = false;
@@ -579,6 +580,17 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     for (ProductNode v : plan) undo(dag.cell(v));
     return J;
   }
+  // With a gap tolerance: when the incumbent is proven within it of `upper`, the step stops
+  // there (status within_gap, its bound `upper`), and true.
+  bool stop_within_gap(double upper) {
+    if (!(gap_tolerance > 0) || stopped) return false;
+    if (upper - best > gap_tolerance * std::abs(upper) + 1e-9 * std::max(1.0, std::abs(best))) return false;
+    stopped = true;
+    status = PlanStatus::within_gap;
+    floor = kNegInf;
+    open_bound = upper;
+    return true;
+  }
   // Aspiration passes (run_pass searches from the root; `upper` is a proven bound): while the
   // gap between the incumbent and `upper` is large, search only for plans above a floor halfway
   // between them. A pass that finds one ends as a plain search (its floor is then below the
@@ -590,9 +602,12 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     while (!stopped) {
       const double tolerance = 1e-9 * std::max(1.0, std::abs(best));
       const double gap = upper - best;
-      if (gap <= tolerance) break;
+      if (gap <= tolerance || stop_within_gap(upper)) break;
       const double share = pass++ == 0 ? kAspiration : kAspirationLater;
       floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
+      // With a gap tolerance, no floor below the one whose pass (if it finds no better plan) ends
+      // the step: the f with f - best = gap_tolerance x f.
+      if (gap_tolerance > 0) floor = std::max(floor, best + gap_tolerance * std::abs(best) / (1 - gap_tolerance));
       run_pass();  // its table entries are forgotten after it: they were finished under the floor
       if (stopped || best > floor) break;
       upper = floor;
@@ -1253,6 +1268,7 @@ int BnbPlanner::threads_of(const PlanRequest& request) {
 
 PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const auto start = Clock::now();
+  const double gap_tolerance = checked_gap_tolerance(request);
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
@@ -1269,6 +1285,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   tables_.horizon = request.horizon;
 
   Search search{dag, tables_, tables_.state, dag.energy_to_goal(), deadline, request.node_limit, {}, {}};
+  search.gap_tolerance = gap_tolerance;
   search.path.reserve(static_cast<std::size_t>(dag.energy(request.source)) + 2);
   search.frames.resize(search.path.capacity());
   search.best_path.reserve(search.path.capacity());
@@ -1459,9 +1476,10 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (!search.stopped) search.dive(request.source, kNoSlot, J0);
     // Beams for the incumbent (they make full plans: not with a horizon). The first (again, at
     // memory 4), then (early beams) wider ones while they improve it, for as long as the step
-    // has taken so far.
+    // has taken so far. None when the incumbent is already within the gap tolerance.
+    const bool within = search.stop_within_gap(upper);
     std::size_t next_width = 4 * width;
-    if (tables_.horizon == 0 && (!two_beams || lengthened)) beam(width);
+    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within) beam(width);
     if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
       const auto now = Clock::now();
       next_width =

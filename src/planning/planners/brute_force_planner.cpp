@@ -54,6 +54,7 @@ struct Enumeration {
 
 PlanResult BruteForcePlanner::solve(const PlanRequest& request) {
   const auto start = std::chrono::steady_clock::now();
+  checked_gap_tolerance(request);  // (checked, not used: the enumeration is exact)
   const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
   Enumeration e{request,
                 coverage,

@@ -238,9 +238,10 @@ void configure(CbcModel& model, const PlanRequest& request) {
   silence(*model.solver());
   model.setLogLevel(0);
   model.messageHandler()->setLogLevel(0);
-  // Exact optimum: no gap, and no cutoff increment that would prune ties within it.
+  // Exact optimum (unless the request allows a gap): no gap, and no cutoff increment that would
+  // prune ties within it.
   model.setAllowableGap(1e-9);
-  model.setAllowableFractionGap(0);
+  model.setAllowableFractionGap(request.gap_tolerance);
   model.setAllowablePercentageGap(0);
   model.setCutoffIncrement(1e-7);
   model.setIntegerTolerance(1e-7);
@@ -304,7 +305,13 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   if (model.bestSolution()) out.path = solution_path(*request.dag, lay, model.bestSolution());
   const double lower = model.getBestPossibleObjValue();  // on -J
   if (std::isfinite(lower) && std::abs(lower) < 1e40) out.bound = -lower;
-  if (model.isProvenOptimal() && !out.path.empty())
+  if (model.isProvenOptimal() && !out.path.empty() && request.gap_tolerance > 0) {
+    // CBC ends once the gap is within the tolerance (relative to the incumbent or the bound), its
+    // reported bound then possibly the incumbent's own: J^* <= J / (1 - tolerance) is what is proven.
+    out.status = PlanStatus::within_gap;
+    const double within = -model.getObjValue() / (1 - request.gap_tolerance);
+    out.bound = out.bound < COIN_DBL_MAX ? std::max(out.bound, within) : within;
+  } else if (model.isProvenOptimal() && !out.path.empty())
     out.status = PlanStatus::optimal;
   else if (model.isNodeLimitReached())
     out.status = PlanStatus::node_limit;
@@ -319,6 +326,7 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
   const auto start = Clock::now();
   // The horizon plans' completion (docs/design.md) is a rule, not constraints of this model.
   if (request.horizon > 0) throw horizon_refused(name());
+  checked_gap_tolerance(request);
   const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
   PlanResult result;
   if (request.dag->is_goal(request.source)) {
