@@ -128,6 +128,17 @@ TEST(Evaluation, ShardsMergeIntoTheSingleRun) {
   fs::remove_all(odd);
 }
 
+TEST(Evaluation, ThePlannerDescriptionNamesTheOptionsThatDifferFromTheirDefaults) {
+  PlannerOptions o;
+  const std::string base = planner_description(o);
+  EXPECT_EQ(base, "bnb lambda=0.5 exploration_reward=0.1 geometric_p=0.5 time_limit_s=10 node_limit=1e+12");
+  o.horizon = 5;
+  o.gap_tolerance = 0.01;
+  o.service_rule = "value";
+  o.threads = 3;  // (changes no proven plan: not named)
+  EXPECT_EQ(planner_description(o), base + " horizon=5 gap_tolerance=0.01 service_rule=value");
+}
+
 TEST(Evaluation, ShardParsing) {
   EXPECT_EQ(parse_shard("2/5").index, 2);
   EXPECT_EQ(parse_shard("2/5").count, 5);

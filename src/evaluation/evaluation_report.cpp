@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "eisp/evaluation/evaluation.h"
+#include "eisp/planning/planner_options.h"
 #include "eisp/utf8_text.h"
 
 namespace eisp {
@@ -52,6 +53,20 @@ std::string planner_description(const PlannerOptions& o) {
   else
     out << " geometric_p=" << o.geometric_p;
   out << " time_limit_s=" << o.time_limit_s << " node_limit=" << o.node_limit;
+  // The registry's other options, where they differ from their defaults (the seed is the
+  // scenario's own; the policies are listed apart; the thread count changes no proven plan).
+  const PlannerOptions defaults;
+  for (const NumericOption& option : numeric_options()) {
+    const std::string_view key = option.key;
+    if (key == "lambda" || key == "exploration_reward" || key == "geometric_p" || key == "time_limit_s" ||
+        key == "node_limit" || key == "seed" || key == "threads")
+      continue;
+    if (o.*option.field != defaults.*option.field) out << ' ' << key << '=' << o.*option.field;
+  }
+  for (const ChoiceOption& option : choice_options())
+    if (std::string_view(option.key) != "backend" && std::string_view(option.key) != "policy" &&
+        o.*option.field != defaults.*option.field)
+      out << ' ' << option.key << '=' << o.*option.field;
   return out.str();
 }
 

@@ -98,8 +98,9 @@ struct Evaluation {
   std::vector<ScenarioRow> rows;  // sorted by (case, index, position of the policy in `policies`)
 };
 
-// "bnb lambda=0.5 exploration_reward=0.1 ..." (every option but the per-scenario seed), so that
-// merge can refuse shards run with different planners.
+// "bnb lambda=0.5 exploration_reward=0.1 ..." (the paper's options, then every other option of
+// the registry that differs from its default, but the per-scenario seed and the thread count),
+// so that merge can refuse shards run with different planners.
 std::string planner_description(const PlannerOptions& options);
 
 // Runs the config's shard of the scenarios, `jobs` at a time; rows in (case, index, policy)
