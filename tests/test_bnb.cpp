@@ -171,8 +171,8 @@ TEST(Bnb, NodeLimitStopsTheSearch) {
 }
 
 TEST(Bnb, AGapToleranceEndsAHardStepOnceItsPlanIsProvenWithinIt) {
-  // 10x10 spare 22 (docs/benchmarks.md: ~180k nodes to prove): with a tolerance of 1% the step
-  // ends within it, in fewer nodes, J within 1% of the optimum, for 1 and 2 threads.
+  // 10x10 spare 22, a step that reaches the Lagrangian stage: with a tolerance of 1% it ends
+  // within it, before its beams, in fewer nodes, J within 1% of the optimum, for 1 and 2 threads.
   const auto step = first_step(RuntimeCase::with_spare(10, 22));
   BnbPlanner exact_planner;
   PlanRequest req = step->request(60);

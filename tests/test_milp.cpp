@@ -147,7 +147,7 @@ TEST(Milp, TimeLimitReturnsAValidPathAndAnHonestBound) {
   EXPECT_NEAR(r.objective, Coverage(in.grid, in.rewards, in.D, in.lambda).objective(r.cells), 1e-12);
 }
 
-TEST(Milp, AGapToleranceIsPassedToCbcAndItsBoundKeptHonest) {
+TEST(Milp, AGapToleranceGivesAnHonestBoundAndNeverClaimsOptimality) {
   // CBC may end within the tolerance with the incumbent as its reported bound: the bound given
   // is then at least J / (1 - tolerance), and the step is never called optimal.
   const Instance in = larger_instance(6, 6, 7);
