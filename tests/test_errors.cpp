@@ -15,6 +15,7 @@
 #include "eisp/input_error.h"
 #include "eisp/io/scenario_io.h"
 #include "eisp/utf8_text.h"
+#include "scratch_dir.h"
 
 namespace eisp {
 namespace {
@@ -75,12 +76,9 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
   return s;
 }
 
-// A fresh empty directory for one test's output files.
+// A fresh empty directory for one test's output files (removed at exit).
 fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("eisp_errors_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::scratch_dir("eisp_errors", name);
 }
 
 std::vector<std::string> files_in(const fs::path& dir) {

@@ -3,7 +3,6 @@
 // and the result plots, on tests/data/trace_small.json and trace_pooled.json.
 #include <cairo.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,8 +10,6 @@
 #include <regex>
 #include <sstream>
 #include <string>
-#include <system_error>
-#include <vector>
 
 #include "eisp/input_error.h"
 #include "eisp/render/colour_map.h"
@@ -22,6 +19,7 @@
 #include "eisp/render/sha256.h"
 #include "eisp/render/step_panel.h"
 #include "eisp/render/trace.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 using namespace eisp::render;
@@ -34,23 +32,8 @@ const std::string kPooledTrace = std::string(EISP_TEST_DATA) + "/trace_pooled.js
 const std::string kImgName = "<img src=x onerror=\"document.body.dataset.pwned=1\">";
 const std::string kScriptName = "<script>document.body.dataset.pwned=3</script>";
 
-// The scratch folders of this test binary, removed when it exits.
-struct ScratchDirs {
-  std::vector<fs::path> made;
-  ~ScratchDirs() {
-    std::error_code ignored;  // (a folder already gone is fine)
-    for (const fs::path& dir : made) fs::remove_all(dir, ignored);
-  }
-};
-
 fs::path scratch_dir(const std::string& name) {
-  static ScratchDirs dirs;
-  // The pid keeps concurrent runs of the suite (parallel ctest, two build trees) apart.
-  const fs::path dir = fs::temp_directory_path() / ("eisp_test_render_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  dirs.made.push_back(dir);
-  return dir;
+  return eisp::test::scratch_dir("eisp_test_render", name);
 }
 
 std::string slurp(const fs::path& p) {
