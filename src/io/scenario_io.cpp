@@ -329,12 +329,9 @@ void read_planner(const json& j, PlannerOptions& o) {
     if (e.contains("geometric_p") && e.contains("service_energy"))
       throw InputError("planner.energy_split", "give geometric_p or service_energy, not both");
     if (e.contains("geometric_p")) {
-      for (const auto& option : numeric_options())
-        if (std::string(option.key) == "geometric_p") {
-          const double v = number(e["geometric_p"], "planner.energy_split.geometric_p");
-          check_option(option, v, "planner.energy_split.geometric_p");
-          o.geometric_p = v;
-        }
+      const double v = number(e["geometric_p"], "planner.energy_split.geometric_p");
+      check_option(numeric_option("geometric_p"), v, "planner.energy_split.geometric_p");
+      o.geometric_p = v;
     }
     if (e.contains("service_energy"))
       o.service_energy =

@@ -50,9 +50,7 @@ InputError horizon_refused(std::string_view backend) {
 }
 
 double checked_gap_tolerance(const PlanRequest& request) {
-  for (const NumericOption& option : numeric_options())
-    if (std::string_view(option.key) == "gap_tolerance")
-      check_option(option, request.gap_tolerance, "planner.gap_tolerance");
+  check_option(numeric_option("gap_tolerance"), request.gap_tolerance, "planner.gap_tolerance");
   return request.gap_tolerance;
 }
 

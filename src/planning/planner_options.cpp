@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "eisp/input_error.h"
 #include "eisp/planning/planner.h"
@@ -76,6 +77,11 @@ std::string number(double v) {
 
 std::span<const NumericOption> numeric_options() {
   return kOptions;
+}
+const NumericOption& numeric_option(std::string_view key) {
+  for (const NumericOption& option : kOptions)
+    if (key == option.key) return option;
+  throw std::logic_error("no planner option " + std::string(key));
 }
 std::span<const ChoiceOption> choice_options() {
   return kChoices;

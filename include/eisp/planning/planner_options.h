@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace eisp {
@@ -56,6 +57,8 @@ struct ChoiceOption {
 };
 
 std::span<const NumericOption> numeric_options();
+// The numeric option of `key` (std::logic_error if the registry has none: a caller's typo).
+const NumericOption& numeric_option(std::string_view key);
 std::span<const ChoiceOption> choice_options();
 // Throws InputError(path) unless `value` is one of the option's choices.
 void check_choice(const ChoiceOption& option, const std::string& value, const std::string& path);
