@@ -43,6 +43,10 @@ int least_move_cost(const Grid& grid) {
 }
 // Plans within this (relative) of the proven optimum are ties, broken by the search's order.
 constexpr double kTieTolerance = 3e-9;
+// What an objective must exceed `value` by to count as better: 1e-9 relative (absolute below 1).
+double beyond(double value) {
+  return 1e-9 * std::max(1.0, std::abs(value));
+}
 // Children whose bounds are this near (relative) are visited in the order of the DAG's successors.
 constexpr double kOrderTolerance = 1e-11;
 // Subtrees per thread of a parallel pass (more: finer balance, fewer shared table entries).
@@ -320,7 +324,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   double floor = kNegInf;
   bool improves(double bound) const {
     const double b = shared ? std::max(best, shared->best.load(std::memory_order_relaxed)) : best;
-    return bound > std::max(b, floor) + 1e-9 * std::max(1.0, std::abs(b));
+    return bound > std::max(b, floor) + beyond(b);
   }
 
   void stop(PlanStatus why) {
@@ -584,7 +588,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // there (status within_gap, its bound `upper`), and true.
   bool stop_within_gap(double upper) {
     if (!(gap_tolerance > 0) || stopped) return false;
-    if (upper - best > gap_tolerance * std::abs(upper) + 1e-9 * std::max(1.0, std::abs(best))) return false;
+    if (upper - best > gap_tolerance * std::abs(upper) + beyond(best)) return false;
     stopped = true;
     status = PlanStatus::within_gap;
     floor = kNegInf;
@@ -600,9 +604,8 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   void passes(double& upper, RunPass&& run_pass) {
     int pass = 0;
     while (!stopped) {
-      const double tolerance = 1e-9 * std::max(1.0, std::abs(best));
       const double gap = upper - best;
-      if (gap <= tolerance || stop_within_gap(upper)) break;
+      if (gap <= beyond(best) || stop_within_gap(upper)) break;
       const double share = pass++ == 0 ? kAspiration : kAspirationLater;
       floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
       // With a gap tolerance, no floor below the one whose pass (if it finds no better plan) ends
@@ -769,12 +772,10 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       const int after = t.next(move_direction(x, z, t.cols), slot);
       double ordinary = 0, nu_taken = 0;
       const double gain = gain_of(z, ordinary, nu_taken);
-      if (!(bound_after(w, after, J + gain, ordinary, nu_taken) > walk.J + 1e-9 * std::max(1.0, std::abs(walk.J))))
-        continue;
+      if (!(bound_after(w, after, J + gain, ordinary, nu_taken) > walk.J + beyond(walk.J))) continue;
       apply(z);
       walk.nodes.push_back(w);
-      if (z == walk.target && dag.energy(w) >= walk.energy &&
-          J + gain > walk.J + 1e-9 * std::max(1.0, std::abs(walk.J))) {
+      if (z == walk.target && dag.energy(w) >= walk.energy && J + gain > walk.J + beyond(walk.J)) {
         walk.J = J + gain;
         walk.best = walk.nodes;
       }
