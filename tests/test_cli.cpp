@@ -3,8 +3,12 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <vector>
 
 #include "cli_support.h"
+#include "scratch_dir.h"
 
 namespace eisp {
 namespace {
@@ -85,6 +89,76 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_EQ(test::run_eisp("").exit_code, 2);
   EXPECT_EQ(test::run_eisp("run").exit_code, 2);
   EXPECT_EQ(test::run_eisp("run " + kMars + " --lambda 2").exit_code, 2);
+}
+
+// The cells of the Markdown table row of `out` that starts with `start`, trimmed (empty if none).
+std::vector<std::string> table_row(const std::string& out, const std::string& start) {
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(start, 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream parts(line.substr(1));
+    for (std::string cell; std::getline(parts, cell, '|');) {
+      const auto first = cell.find_first_not_of(' '), last = cell.find_last_not_of(' ');
+      cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+    }
+    return cells;
+  }
+  return {};
+}
+
+// The host's steal share, as `eisp bench` prints it: a percentage, or n/a off Linux.
+const std::regex kStolen(R"((\d+\.\d)%|n/a)");
+
+// bench --quick: bnb and CBC agree on every instance both solved, bnb proves every step, and the
+// host's steal is reported (line and JSON field, a share in [0, 1]).
+TEST(Bench, QuickAgreesWithCbcAndReportsTheHostSteal) {
+  const auto json_path = test::scratch_dir("eisp_cli", "bench") / "bench.json";
+  const auto r = test::run_eisp("bench --quick --repeats 1 --cbc-time-limit 5 --json " + json_path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_text(json_path.string()));
+  int compared = 0;
+  for (const auto& row : j["rows"]) {
+    SCOPED_TRACE(row.dump());
+    EXPECT_EQ(row["bnb_status"], "optimal");
+    EXPECT_DOUBLE_EQ(row["objective"].get<double>(), row["bound"].get<double>());
+    if (row.contains("cbc_capped") && !row["cbc_capped"].get<bool>()) {
+      EXPECT_TRUE(row["agree"].get<bool>());
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 2);                                            // the two paper instances of --quick at least
+  EXPECT_NEAR(j["rows"][0]["objective"].get<double>(), 25.2, 1e-9);  // 4x4, as in docs/benchmarks.md
+  if (!j["host_steal"].is_null()) {
+    EXPECT_GE(j["host_steal"].get<double>(), 0.0);
+    EXPECT_LE(j["host_steal"].get<double>(), 1.0);
+  }
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(r.out, m, std::regex("Host steal over the whole run: (\\S+) of the CPU time")))
+      << r.out;
+  EXPECT_TRUE(m.size() > 1 && std::regex_match(m[1].str(), kStolen)) << r.out;
+}
+
+// bench --large --quick: the threads row (one and two threads prove the same plan), its host
+// steal, and the time-limit check's line with the slowest step it saw.
+TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
+  const auto r = test::run_eisp("bench --large --quick --bnb-time-limit 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto header = table_row(r.out, "| grid | spare | pairs |");
+  const auto row = table_row(r.out, "| 10x10 | 20 |");
+  ASSERT_EQ(header.size(), 16u) << r.out;
+  ASSERT_EQ(row.size(), header.size()) << r.out;
+  EXPECT_EQ(header[11], "status 1 / 2");
+  EXPECT_EQ(row[11], "optimal / optimal");
+  EXPECT_EQ(row[12], row[13]);  // J 1, J 2
+  EXPECT_EQ(row[14], "yes");    // same plan
+  EXPECT_EQ(header[15], "host steal");
+  EXPECT_TRUE(std::regex_match(row[15], kStolen)) << row[15];
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(r.out, m, std::regex(R"(Time-limit check \(200x200, 0\.5 s\): slowest step ([0-9.]+) ms)")))
+      << r.out;
+  EXPECT_GT(std::stod(m[1].str()), 0.0);
 }
 
 }  // namespace

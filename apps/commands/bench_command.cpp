@@ -70,6 +70,42 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The machine's CPU time so far, from the first line of /proc/stat (Linux; in clock ticks): what
+// its CPUs ran (user, nice, system, irq, softirq) and what the host ran for others while they
+// were waiting to run (steal: on a shared VM host). `known` is false elsewhere.
+struct HostTimes {
+  double ran = 0, stolen = 0;
+  bool known = false;
+};
+HostTimes host_times() {
+  std::ifstream in("/proc/stat");
+  std::string name;
+  double field[8];  // user nice system idle iowait irq softirq steal
+  HostTimes t;
+  if (!(in >> name) || name != "cpu") return t;
+  for (double& f : field)
+    if (!(in >> f)) return t;
+  t.ran = field[0] + field[1] + field[2] + field[5] + field[6];
+  t.stolen = field[7];
+  t.known = true;
+  return t;
+}
+// The share of the CPU time wanted since `before` that the host stole (none where /proc/stat is
+// not there). Speed-ups measured while it is high are the host's, not the code's.
+std::optional<double> stolen_since(const HostTimes& before) {
+  const HostTimes now = host_times();
+  const double wanted = (now.ran - before.ran) + (now.stolen - before.stolen);
+  if (!before.known || !now.known || !(wanted > 0)) return std::nullopt;
+  return (now.stolen - before.stolen) / wanted;
+}
+// As "12.3%", or "n/a".
+std::string percent(std::optional<double> share) {
+  if (!share) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f%%", 100 * *share);
+  return text;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -314,6 +350,7 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::vector<double> wall[2];
   double spent = 0;
   bool same = true;
+  const HostTimes host = host_times();
   for (int pair = 0; pair < kMaxPairs && (pair == 0 || spent < kPairsMs); ++pair)
     for (int k = 0; k < 2; ++k) {
       BnbPlanner bnb;
@@ -335,12 +372,12 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   same = same && r[0].proven_optimal() && r[1].proven_optimal() && r[0].path == r[1].path;
   const double wall1 = median(wall[0]), wall2 = median(wall[1]);
   std::printf(
-      "| %s | %d | %zu | %.1f | %.1f | %.1f | %lld | %lld | %lld | %.2f | %.2f | %s / %s | %.6f | %.6f | %s |\n",
+      "| %s | %d | %zu | %.1f | %.1f | %.1f | %lld | %lld | %lld | %.2f | %.2f | %s / %s | %.6f | %.6f | %s | %s |\n",
       c.label().c_str(), c.spare(), wall[0].size(), wall1, wall2, cpu[1], static_cast<long long>(r[0].nodes_explored),
       static_cast<long long>(r[1].nodes_explored), static_cast<long long>(longest[1]), wall1 / std::max(wall2, 1e-3),
       static_cast<double>(r[0].nodes_explored) / static_cast<double>(std::max<std::int64_t>(longest[1], 1)),
       std::string(to_string(r[0].status)).c_str(), std::string(to_string(r[1].status)).c_str(), r[0].objective,
-      r[1].objective, same ? "yes" : "no");
+      r[1].objective, same ? "yes" : "no", percent(stolen_since(host)).c_str());
   std::fflush(stdout);
 }
 
@@ -478,6 +515,7 @@ double horizon_rows(const Scenario& huge, int steps) {
 }
 
 void bench_large(const BenchArgs& args) {
+  const HostTimes host = host_times();
   std::printf("# eisp bench --large\n\nCPU: %s, %u hardware threads.\n\n", cpu_name().c_str(),
               std::thread::hardware_concurrency());
   std::printf(
@@ -485,10 +523,12 @@ void bench_large(const BenchArgs& args) {
       "Each solve on a new planner; pairs (1 then 2 threads) in turn, up to 15 while they took under 5 s. "
       "speed-up = median wall(1) / median wall(2); balance = nodes(1) / nodes on the busiest thread of the "
       "2-thread run (the speed-up if every node cost the same, whatever else the machine runs); nodes, CPU and "
-      "status of the first pair; same plan: every proven solve returned the same plan\n\n"
+      "status of the first pair; same plan: every proven solve returned the same plan; host steal: the share of "
+      "the CPU time the row wanted that the VM's host gave to others (/proc/stat; the speed-up is the host's, "
+      "not the code's, when it is more than a few percent)\n\n"
       "| grid | spare | pairs | wall ms 1 thread | wall ms 2 threads | CPU ms 2 threads | nodes 1 | nodes 2 | busiest "
-      "thread | speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      "thread | speed-up | balance | status 1 / 2 | J 1 | J 2 | same plan | host steal "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       args.bnb_time_limit);
   for (const auto& c : spare_cases(args.quick, {{10, 26}, {10, 30}, {20, 40}, {20, 50}})) threads_row(c, args);
   std::printf("\n");
@@ -529,6 +569,7 @@ void bench_large(const BenchArgs& args) {
   const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
+  std::printf("Host steal over the whole run: %s of the CPU time it wanted.\n\n", percent(stolen_since(host)).c_str());
 }
 
 void bench(const BenchArgs& args) {
@@ -536,6 +577,7 @@ void bench(const BenchArgs& args) {
   if (!args.json_path.empty()) check_output_file(args.json_path, "--json");
   if (!args.csv_path.empty()) check_output_file(args.csv_path, "--csv");
   if (!args.plot_path.empty()) check_picture_path(args.plot_path, "--plot");
+  const HostTimes host = host_times();
   const std::string cpu = cpu_name();
   std::printf(
       "# eisp bench: first planning step, bnb vs CBC\n\nCPU: %s (one core per solve; times are process "
@@ -568,9 +610,12 @@ void bench(const BenchArgs& args) {
       "| planning steps | total planning ms (median) | slowest step ms | all proven optimal | service reward |\n"
       "|---|---|---|---|---|\n| %d | %.3f | %.3f | %s | %g |\n\n",
       m.steps, m.total_ms, m.max_step_ms, m.all_optimal ? "yes" : "no", m.service_reward);
+  const std::optional<double> stolen = stolen_since(host);
+  std::printf("Host steal over the whole run: %s of the CPU time it wanted.\n\n", percent(stolen).c_str());
 
   if (!args.json_path.empty()) {
     nlohmann::json doc = {{"cpu", cpu},
+                          {"host_steal", stolen ? nlohmann::json(*stolen) : nlohmann::json()},
                           {"repeats", args.repeats},
                           {"cbc_time_limit_s", args.cbc_time_limit},
                           {"bnb_time_limit_s", args.bnb_time_limit},
