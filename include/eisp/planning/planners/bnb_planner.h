@@ -23,10 +23,10 @@ class BnbPlanner final : public Planner {
   // both warmup values to 0 to run the Lagrangian stage on small instances.
   struct Settings {
     // Search nodes of the first, plain search: max(warmup_nodes, warmup_per_edge x the edges
-    // of the DAG from the source), about what the Lagrangian stage costs. A step it does not
-    // prove gets the Lagrangian bound and the beam search, then the search again.
+    // of the DAG from the source). A step it does not prove gets the Lagrangian bound and the
+    // beam search, then the search again. 0.5 since 0.4.1 (2 before: docs/design.md 26).
     std::int64_t warmup_nodes = 1000;
-    double warmup_per_edge = 2.0;
+    double warmup_per_edge = 0.5;
     // A DAG with more edges than parallel_plain_edges from the source, and at most
     // serial_plain_edges, runs the plain search on every thread (and then picks its plan as the
     // second stage does, so that it is the same for any count). Above, the plain search of a
