@@ -660,6 +660,35 @@ TEST(Bnb, ProvenPlansDoNotDependOnTheThreadCount) {
   }
 }
 
+// The search at memory 2 before the memory-4 descent (Settings::memory2_warmup): on first
+// steps that the plain search does not prove but the memory-2 bound does within its nodes, the
+// step ends there, before any beam, with the optimum that the full stages find (memory2_warmup
+// 0), and with the same plan on 1, 2 and 4 threads (it runs on one).
+TEST(Bnb, TheSearchAtMemoryTwoEndsTheStepsItProves) {
+  for (const auto& [n, spare] : {std::pair{9, 16}, {10, 12}, {12, 18}}) {
+    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
+    const auto step = first_step({n, 2 * n - 3 + spare});
+    BnbPlanner staged({.memory2_warmup = 0});
+    PlanRequest req = step->request(120);
+    req.threads = 1;
+    const PlanResult full = staged.solve(req);
+    ASSERT_EQ(full.status, PlanStatus::optimal);
+    EXPECT_GT(staged.beams_nodes(), 0);
+    std::vector<ProductNode> plan;
+    for (int threads : {1, 2, 4}) {
+      BnbPlanner bnb;
+      req.threads = threads;
+      const PlanResult r = bnb.solve(req);
+      ASSERT_EQ(r.status, PlanStatus::optimal);
+      EXPECT_EQ(bnb.beams_nodes(), 0) << threads << " threads";
+      EXPECT_NEAR(r.objective, full.objective, 1e-9);
+      EXPECT_LT(r.nodes_explored, full.nodes_explored);
+      if (threads == 1) plan = r.path;
+      EXPECT_EQ(r.path, plan) << threads << " threads";
+    }
+  }
+}
+
 TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
   // The first beam (early beams off: theirs is a time budget) after the Lagrangian stage, its
   // levels' plans split between the threads: the nodes it counts and the best plan it completes

@@ -64,6 +64,10 @@ class BnbPlanner final : public Planner {
     // the memory-4 DP runs on one, beside it: the descent on a thread of its own, the beam on the
     // others), its plan held back until the early beams are done (docs/design.md 24).
     bool beam_before_descent = true;
+    // A step that reaches the memory-4 descent first searches at memory 2, on one thread, for
+    // this share of the plain search's nodes; a step that search proves ends there (0: none;
+    // docs/design.md 27).
+    double memory2_warmup = 0.5;
     // A step not proven in half its limit: after the widening beams (to 5/8 of it), the window
     // search (improve, below) with windows of window_moves moves, then 2 more each time the
     // incumbent is a local optimum, until 3/4 of the limit; then the passes go on. Below 2: none.
