@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -107,8 +106,22 @@ std::vector<std::string> table_row(const std::string& out, const std::string& st
   return {};
 }
 
-// The host's steal share, as `eisp bench` prints it: a percentage, or n/a off Linux.
-const std::regex kStolen(R"((\d+\.\d)%|n/a)");
+// The host's steal share, as `eisp bench` prints it: a percentage in [0, 100], or n/a off Linux.
+bool steal_text(const std::string& text) {
+  if (text == "n/a") return true;
+  if (text.size() < 2 || text.back() != '%') return false;
+  std::size_t used = 0;
+  const double value = std::stod(text.substr(0, text.size() - 1), &used);
+  return used == text.size() - 1 && value >= 0 && value <= 100;
+}
+
+// The text of `out` between `before` and the next `until` (empty if `before` is not there).
+std::string between(const std::string& out, const std::string& before, const std::string& until) {
+  const auto from = out.find(before);
+  if (from == std::string::npos) return "";
+  const auto start = from + before.size();
+  return out.substr(start, out.find(until, start) - start);
+}
 
 // bench --quick: bnb and CBC agree on every instance both solved, bnb proves every step, and the
 // host's steal is reported (line and JSON field, a share in [0, 1]).
@@ -133,10 +146,7 @@ TEST(Bench, QuickAgreesWithCbcAndReportsTheHostSteal) {
     EXPECT_GE(j["host_steal"].get<double>(), 0.0);
     EXPECT_LE(j["host_steal"].get<double>(), 1.0);
   }
-  std::smatch m;
-  EXPECT_TRUE(std::regex_search(r.out, m, std::regex("Host steal over the whole run: (\\S+) of the CPU time")))
-      << r.out;
-  EXPECT_TRUE(m.size() > 1 && std::regex_match(m[1].str(), kStolen)) << r.out;
+  EXPECT_TRUE(steal_text(between(r.out, "Host steal over the whole run: ", " of the CPU time"))) << r.out;
 }
 
 // bench --large --quick: the threads row (one and two threads prove the same plan), its host
@@ -153,12 +163,10 @@ TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
   EXPECT_EQ(row[12], row[13]);  // J 1, J 2
   EXPECT_EQ(row[14], "yes");    // same plan
   EXPECT_EQ(header[15], "host steal");
-  EXPECT_TRUE(std::regex_match(row[15], kStolen)) << row[15];
-  std::smatch m;
-  ASSERT_TRUE(
-      std::regex_search(r.out, m, std::regex(R"(Time-limit check \(200x200, 0\.5 s\): slowest step ([0-9.]+) ms)")))
-      << r.out;
-  EXPECT_GT(std::stod(m[1].str()), 0.0);
+  EXPECT_TRUE(steal_text(row[15])) << row[15];
+  const std::string slowest = between(r.out, "Time-limit check (200x200, 0.5 s): slowest step ", " ms");
+  ASSERT_FALSE(slowest.empty()) << r.out;
+  EXPECT_GT(std::stod(slowest), 0.0);
 }
 
 }  // namespace
