@@ -105,6 +105,12 @@ std::string percent(std::optional<double> share) {
   std::snprintf(text, sizeof text, "%.1f%%", 100 * *share);
   return text;
 }
+// Prints the host's steal since `before` (the run's last line) and returns it.
+std::optional<double> print_whole_run_steal(const HostTimes& before) {
+  const std::optional<double> stolen = stolen_since(before);
+  std::printf("Host steal over the whole run: %s of the CPU time it wanted.\n\n", percent(stolen).c_str());
+  return stolen;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -569,7 +575,7 @@ void bench_large(const BenchArgs& args) {
   const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
-  std::printf("Host steal over the whole run: %s of the CPU time it wanted.\n\n", percent(stolen_since(host)).c_str());
+  print_whole_run_steal(host);
 }
 
 void bench(const BenchArgs& args) {
@@ -610,8 +616,7 @@ void bench(const BenchArgs& args) {
       "| planning steps | total planning ms (median) | slowest step ms | all proven optimal | service reward |\n"
       "|---|---|---|---|---|\n| %d | %.3f | %.3f | %s | %g |\n\n",
       m.steps, m.total_ms, m.max_step_ms, m.all_optimal ? "yes" : "no", m.service_reward);
-  const std::optional<double> stolen = stolen_since(host);
-  std::printf("Host steal over the whole run: %s of the CPU time it wanted.\n\n", percent(stolen).c_str());
+  const std::optional<double> stolen = print_whole_run_steal(host);
 
   if (!args.json_path.empty()) {
     nlohmann::json doc = {{"cpu", cpu},

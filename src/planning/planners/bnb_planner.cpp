@@ -1384,7 +1384,9 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.stopped = true;  // the plain search did not end: its open bound stays
   }
   if (parallel_plain && !search.stopped) pick();
-  if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
+  // The second stage (when the plain search ends at its node limit): the Lagrangian bound, a
+  // search at memory 2, then the memory-4 descent, beams and the search again.
+  const auto second_stage = [&] {
     search.resume();
     search.node_limit = request.node_limit;
     const auto offer = [&](std::span<const ProductNode> plan) {
@@ -1400,7 +1402,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     // on one thread, so that whether it proves the step within its nodes, and so the tables the
     // step's plan is picked with, do not depend on the thread count. The memory-4 lists are
     // built beside it.
-    bool proven_at_memory2 = false;
     const auto memory2_nodes = static_cast<std::int64_t>(settings_.memory2_warmup * static_cast<double>(plain_nodes));
     if (settings_.credit_memory >= 4 && memory2_nodes > 0 && tables_.horizon == 0 && !search.stopped) {
       search.recount(request.rewards);
@@ -1409,121 +1410,120 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       run_passes(deadline, 1);
       search.node_limit = request.node_limit;
       if (!search.stopped) {
-        proven_at_memory2 = true;
-        pick();
-      } else if (search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) {
+        pick();  // proven at memory 2
+        return;
+      }
+      if (search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) search.resume();
+    }
+    if (search.stopped) return;
+    if (long_credits.joinable()) long_credits.join();
+    // Then credits with a longer memory, the descent going on from the multipliers found (with
+    // a shorter first step: they are close to their best already), until its share of the limit.
+    const auto long_until =
+        std::min(search.deadline, start + std::chrono::duration_cast<Clock::duration>(
+                                              (deadline - start) * std::clamp(settings_.long_memory_share, 0.0, 1.0)));
+    // The first beam runs twice, at memory 2 before the memory-4 descent and at memory 4 after it:
+    // the two bounds rank partial plans differently, and either can find the better plan (on the
+    // 10x10 spare-26 first step the memory-4 beam, 21.212 against 21.095; on 20x20 spare 40 the
+    // memory-2 one, the optimum, 14.228 against 14.214). The memory-2 beam's plan is held back
+    // until the early beams are done, so that they run as without it (they go on while they
+    // improve the incumbent). On several threads, when the memory-4 DP runs on one, the descent
+    // runs on a thread of its own, on descent_, beside the memory-2 beam on the others; its plans
+    // are offered when it is done, in the order it found them.
+    const bool long_memory = settings_.credit_memory >= 4;
+    const bool two_beams = long_memory && settings_.beam_before_descent && tables_.horizon == 0;
+    const bool beside =
+        two_beams && tables_.threads > 1 && !bnb_bound::parallel_dp(request, tables_, bnb_bound::slot_count(4));
+    int beam_threads = tables_.threads;
+    const auto beam = [&](std::size_t width) {
+      ParallelPasses parallel(search, workers_, beam_threads, request.source, J0);
+      const std::int64_t before = search.nodes;
+      beams_best_ = std::max(beams_best_, parallel.beam(width));
+      beams_nodes_ += search.nodes - before;
+      parallel_nodes += parallel.parallel;
+      longest_nodes += parallel.longest;
+    };
+    const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
+    if (two_beams) search.recount(request.rewards);  // (of the multipliers the memory-2 descent left)
+    std::vector<ProductNode> held;                   // the memory-2 beam's plan, if it was better
+    const auto held_beam = [&] {
+      const double before = search.best;
+      std::vector<ProductNode> incumbent = search.best_path;
+      beam(width);
+      if (search.best > before) {
+        held = std::move(search.best_path);
+        search.best = before;
+        search.best_path = std::move(incumbent);
+      }
+    };
+    // The descent (on `t`: tables_, or descent_ on its own thread) starts from the incumbent
+    // before the beam, and its plans are offered after it, so that it is the same either way.
+    bool lengthened = false;
+    std::vector<std::vector<ProductNode>> descent_plans;
+    const auto descend = [&, target = search.best - J0, until = search.deadline](BnbPlanner::Tables& t) {
+      double known = target;
+      const auto collect = [&](std::span<const ProductNode> plan) {
+        descent_plans.emplace_back(plan.begin(), plan.end());
+        return known = std::max(known, t.coverage.objective(path_cells(dag, plan)) - J0);
+      };
+      lengthened = long_memory && bnb_bound::lengthen_memory(request, t, settings_.long_memory_max_mb, until);
+      if (lengthened)
+        bnb_bound::tighten(request, t, known, settings_.long_memory_iterations, std::min(long_until, until), collect,
+                           {}, settings_.long_memory_theta, until);
+    };
+    if (beside) {
+      bnb_bound::lend_descent(request, tables_, descent_);
+      std::exception_ptr error;
+      std::jthread descent([&] {
+        try {
+          descend(descent_);
+        } catch (...) {
+          error = std::current_exception();  // (rethrown on the step's thread)
+        }
+      });
+      --beam_threads;
+      held_beam();
+      descent.join();
+      beam_threads = tables_.threads;
+      bnb_bound::take_descent(tables_, descent_, lengthened);
+      if (error) std::rethrow_exception(error);
+    } else {
+      if (two_beams) held_beam();
+      descend(tables_);
+    }
+    for (const auto& plan : descent_plans) search.offer_from_root(plan);
+    search.recount(request.rewards);
+    upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
+    if (!search.stopped) search.dive(request.source, kNoSlot, J0);
+    // Beams for the incumbent (they make full plans: not with a horizon). The first (again, at
+    // memory 4), then (early beams) wider ones while they improve it, for as long as the step
+    // has taken so far. None when the incumbent is already within the gap tolerance.
+    const bool within = search.stop_within_gap(upper);
+    std::size_t next_width = 4 * width;
+    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within) beam(width);
+    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
+      const auto now = Clock::now();
+      next_width =
+          widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);
+      if (!search.stopped) search.resume();
+    }
+    if (!held.empty()) search.offer_from_root(held);
+    if (search.stopped) search.open_bound = upper;
+    const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
+    run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads);
+    if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
+      // Widening beams until 5/8 of the limit, then the window search until 3/4.
+      widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
+      window_search(start + (deadline - start) * 3 / 4);
+      search.open_bound = upper;  // the floors the passes proved are in upper
+      if (!search.stopped) {
         search.resume();
+        run_passes(deadline, tables_.threads);
       }
     }
-    if (!proven_at_memory2 && !search.stopped) {
-      if (long_credits.joinable()) long_credits.join();
-      // Then credits with a longer memory, the descent going on from the multipliers found (with
-      // a shorter first step: they are close to their best already), until its share of the limit.
-      const auto long_until = std::min(
-          search.deadline, start + std::chrono::duration_cast<Clock::duration>(
-                                       (deadline - start) * std::clamp(settings_.long_memory_share, 0.0, 1.0)));
-      // The first beam runs twice, at memory 2 before the memory-4 descent and at memory 4 after it:
-      // the two bounds rank partial plans differently, and either can find the better plan (on the
-      // 10x10 spare-26 first step the memory-4 beam, 21.212 against 21.095; on 20x20 spare 40 the
-      // memory-2 one, the optimum, 14.228 against 14.214). The memory-2 beam's plan is held back
-      // until the early beams are done, so that they run as without it (they go on while they
-      // improve the incumbent). On several threads, when the memory-4 DP runs on one, the descent
-      // runs on a thread of its own, on descent_, beside the memory-2 beam on the others; its plans
-      // are offered when it is done, in the order it found them.
-      const bool long_memory = settings_.credit_memory >= 4;
-      const bool two_beams = long_memory && settings_.beam_before_descent && tables_.horizon == 0 && !search.stopped;
-      const bool beside =
-          two_beams && tables_.threads > 1 && !bnb_bound::parallel_dp(request, tables_, bnb_bound::slot_count(4));
-      int beam_threads = tables_.threads;
-      const auto beam = [&](std::size_t width) {
-        ParallelPasses parallel(search, workers_, beam_threads, request.source, J0);
-        const std::int64_t before = search.nodes;
-        beams_best_ = std::max(beams_best_, parallel.beam(width));
-        beams_nodes_ += search.nodes - before;
-        parallel_nodes += parallel.parallel;
-        longest_nodes += parallel.longest;
-      };
-      const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
-      if (two_beams) search.recount(request.rewards);  // (of the multipliers the memory-2 descent left)
-      std::vector<ProductNode> held;                   // the memory-2 beam's plan, if it was better
-      const auto held_beam = [&] {
-        const double before = search.best;
-        std::vector<ProductNode> incumbent = search.best_path;
-        beam(width);
-        if (search.best > before) {
-          held = std::move(search.best_path);
-          search.best = before;
-          search.best_path = std::move(incumbent);
-        }
-      };
-      // The descent (on `t`: tables_, or descent_ on its own thread) starts from the incumbent
-      // before the beam, and its plans are offered after it, so that it is the same either way.
-      bool lengthened = false;
-      std::vector<std::vector<ProductNode>> descent_plans;
-      const auto descend = [&, target = search.best - J0, until = search.deadline](BnbPlanner::Tables& t) {
-        double known = target;
-        const auto collect = [&](std::span<const ProductNode> plan) {
-          descent_plans.emplace_back(plan.begin(), plan.end());
-          return known = std::max(known, t.coverage.objective(path_cells(dag, plan)) - J0);
-        };
-        lengthened = long_memory && bnb_bound::lengthen_memory(request, t, settings_.long_memory_max_mb, until);
-        if (lengthened)
-          bnb_bound::tighten(request, t, known, settings_.long_memory_iterations, std::min(long_until, until), collect,
-                             {}, settings_.long_memory_theta, until);
-      };
-      if (beside) {
-        bnb_bound::lend_descent(request, tables_, descent_);
-        std::exception_ptr error;
-        std::jthread descent([&] {
-          try {
-            descend(descent_);
-          } catch (...) {
-            error = std::current_exception();  // (rethrown on the step's thread)
-          }
-        });
-        --beam_threads;
-        held_beam();
-        descent.join();
-        beam_threads = tables_.threads;
-        bnb_bound::take_descent(tables_, descent_, lengthened);
-        if (error) std::rethrow_exception(error);
-      } else {
-        if (two_beams) held_beam();
-        descend(tables_);
-      }
-      for (const auto& plan : descent_plans) search.offer_from_root(plan);
-      search.recount(request.rewards);
-      upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
-      if (!search.stopped) search.dive(request.source, kNoSlot, J0);
-      // Beams for the incumbent (they make full plans: not with a horizon). The first (again, at
-      // memory 4), then (early beams) wider ones while they improve it, for as long as the step
-      // has taken so far. None when the incumbent is already within the gap tolerance.
-      const bool within = search.stop_within_gap(upper);
-      std::size_t next_width = 4 * width;
-      if (tables_.horizon == 0 && (!two_beams || lengthened) && !within) beam(width);
-      if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
-        const auto now = Clock::now();
-        next_width =
-            widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);
-        if (!search.stopped) search.resume();
-      }
-      if (!held.empty()) search.offer_from_root(held);
-      if (search.stopped) search.open_bound = upper;
-      const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
-      run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads);
-      if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
-        // Widening beams until 5/8 of the limit, then the window search until 3/4.
-        widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
-        window_search(start + (deadline - start) * 3 / 4);
-        search.open_bound = upper;  // the floors the passes proved are in upper
-        if (!search.stopped) {
-          search.resume();
-          run_passes(deadline, tables_.threads);
-        }
-      }
-      if (!search.stopped) pick();
-    }
-  }
+    if (!search.stopped) pick();
+  };
+  if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) second_stage();
   critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
   search_best_ = search.best;
   search.undo(dag.cell(request.source));
