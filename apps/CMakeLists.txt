@@ -19,3 +19,6 @@ target_include_directories(eisp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(eisp_cli PRIVATE ${EISP_WARNINGS})
 target_link_libraries(eisp_cli PRIVATE eisp eisp_render CLI11::CLI11)
 target_compile_definitions(eisp_cli PRIVATE EISP_VERSION="${PROJECT_VERSION}")
+# CLI11 and nlohmann/json are header-only and most of a command file's compile time: parsed once
+# (docs/design.md 28).
+target_precompile_headers(eisp_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)

@@ -23,4 +23,6 @@ set_target_properties(eisp_python PROPERTIES OUTPUT_NAME _eisp LIBRARY_OUTPUT_DI
 target_compile_options(eisp_python PRIVATE ${EISP_WARNINGS})
 target_compile_definitions(eisp_python PRIVATE EISP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(eisp_python PRIVATE eisp)
+# pybind11's headers, parsed once for the five binding files (docs/design.md 28).
+target_precompile_headers(eisp_python PRIVATE <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/numpy.h>)
 configure_file(eisp/__init__.py ${EISP_PYTHON_DIR}/eisp/__init__.py COPYONLY)

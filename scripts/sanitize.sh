@@ -8,9 +8,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # -Wno-restrict: GCC 12 reports false -Wrestrict errors inside std::string when sanitizing
-# (GCC bug 105329); the normal build keeps the warning.
+# (GCC bug 105329); the normal build keeps the warning. -O1 -g1 (line tables: reports still give
+# file:line), as the sanitizers' docs advise: the build takes half the time of -O2 -g and the
+# tests run no slower (docs/design.md 28).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEISP_SANITIZE=ON -DEISP_BUILD_BENCHMARKS=OFF \
-  -DCMAKE_CXX_FLAGS="-Wno-restrict" >/dev/null
+  -DCMAKE_CXX_FLAGS="-Wno-restrict" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
 targets=(eisp_cli test_model test_planners test_mission test_policies test_io test_bnb test_errors test_safety)
 cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 # Any report fails its test: halt at the first error, leaks included.
