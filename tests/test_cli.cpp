@@ -1,6 +1,7 @@
 // End-to-end: the eisp binary on the Mars scenario.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -106,13 +107,16 @@ std::vector<std::string> table_row(const std::string& out, const std::string& st
   return {};
 }
 
-// The host's steal share, as `eisp bench` prints it: a percentage in [0, 100], or n/a off Linux.
+// The host's steal share, as `eisp bench` prints it ("%.1f%%": digits, a point, one digit and
+// %) and at most 100%, or n/a off Linux.
 bool steal_text(const std::string& text) {
   if (text == "n/a") return true;
-  if (text.size() < 2 || text.back() != '%') return false;
-  std::size_t used = 0;
-  const double value = std::stod(text.substr(0, text.size() - 1), &used);
-  return used == text.size() - 1 && value >= 0 && value <= 100;
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  const std::size_t n = text.size();
+  if (n < 4 || text[n - 1] != '%' || !digit(text[n - 2]) || text[n - 3] != '.' ||
+      !std::all_of(text.begin(), text.end() - 3, digit))
+    return false;
+  return std::stod(text.substr(0, n - 1)) <= 100;
 }
 
 // The text of `out` between `before` and the next `until` (empty if `before` is not there).

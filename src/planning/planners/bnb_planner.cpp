@@ -1403,7 +1403,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     // step's plan is picked with, do not depend on the thread count. The memory-4 lists are
     // built beside it.
     const auto memory2_nodes = static_cast<std::int64_t>(settings_.memory2_warmup * static_cast<double>(plain_nodes));
-    if (settings_.credit_memory >= 4 && memory2_nodes > 0 && tables_.horizon == 0 && !search.stopped) {
+    if (settings_.credit_memory >= 4 && memory2_nodes > 0 && tables_.horizon == 0) {
       search.recount(request.rewards);
       upper = std::min(upper, search.bound(request.source, kNoSlot, J0));
       search.node_limit = std::min(request.node_limit, search.nodes + memory2_nodes);
@@ -1413,9 +1413,9 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
         pick();  // proven at memory 2
         return;
       }
-      if (search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) search.resume();
+      if (search.status != PlanStatus::node_limit || search.nodes > request.node_limit) return;  // out of time
+      search.resume();
     }
-    if (search.stopped) return;
     if (long_credits.joinable()) long_credits.join();
     // Then credits with a longer memory, the descent going on from the multipliers found (with
     // a shorter first step: they are close to their best already), until its share of the limit.
