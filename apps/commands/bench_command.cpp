@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -311,9 +312,10 @@ void count_step(StepStats& st, const PlanResult& r) {
 // on even steps, before it on odd ones), into `*same_stats`: two settings compared on the same
 // states, which a second mission would leave after its first step that ended at the limit.
 StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps,
-                        Planner* same_states = nullptr, StepStats* same_stats = nullptr) {
+                        std::span<Planner* const> others = {}, std::span<StepStats> others_stats = {}) {
   Mission mission(scenario);
   StepStats st;
+  const std::size_t n = others.size() + 1;  // 0: the planner that drives; k: others[k - 1]
   for (; max_steps == 0 || st.steps < max_steps; ++st.steps) {
     mission.arrive();
     if (mission.at_goal()) break;
@@ -321,15 +323,28 @@ StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit
     PlanRequest request = mission.request(rewards);
     request.time_limit_s = limit;
     request.threads = threads;
-    const bool other_first = same_states && st.steps % 2 == 1;
-    if (other_first) count_step(*same_stats, same_states->solve(request));
-    const PlanResult r = planner.solve(request);
-    count_step(st, r);
-    if (same_states && !other_first) count_step(*same_stats, same_states->solve(request));
-    mission.advance(r);
+    // Every planner solves the step's request, in an order that turns by one each step (the VM's
+    // speed drifts within a minute: no planner always comes first); the driver's plan is taken.
+    PlanResult driven;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = (i + static_cast<std::size_t>(st.steps)) % n;
+      if (k == 0) {
+        driven = planner.solve(request);
+        count_step(st, driven);
+      } else {
+        count_step(others_stats[k - 1], others[k - 1]->solve(request));
+      }
+    }
+    mission.advance(driven);
   }
-  if (same_stats) same_stats->steps = st.steps;
+  for (StepStats& other : others_stats) other.steps = st.steps;
   return st;
+}
+// The same with one planner on the driver's states.
+StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps,
+                        Planner* same_states, StepStats* same_stats) {
+  Planner* const others[] = {same_states};
+  return mission_steps(scenario, planner, limit, threads, max_steps, others, {same_stats, 1});
 }
 StepStats mission_steps(const Scenario& scenario, const std::string& backend, double limit, int threads,
                         int max_steps) {
@@ -451,20 +466,28 @@ void bench_settings(const BenchArgs& args) {
     return;
   }
   std::printf(
-      "\n## Settings on whole missions, one thread\n\n"
+      "\n## Settings on whole missions, one thread: the default drives the mission, and at each step "
+      "every setting solves the same request (a planner per setting, kept across the steps), in an order "
+      "that turns by one each step\n\n"
       "| world | setting | s per step | steps | proven | proven or within 0.1%% | total ms | slowest step ms | "
       "median gap |\n|---|---|---|---|---|---|---|---|---|\n");
   const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
-  const std::pair<const char*, BnbPlanner::Settings> variants[] = {{"default", {}},
-                                                                   {"no early beams", {.early_beams = false}},
+  const std::pair<const char*, BnbPlanner::Settings> variants[] = {{"no early beams", {.early_beams = false}},
                                                                    {"no widening beams", {.widening_beams = false}},
                                                                    {"no window search", {.window_moves = 0}},
                                                                    {"warm multipliers", {.warm_multipliers = true}},
                                                                    {"credit memory 2", {.credit_memory = 2}}};
-  for (const auto& [name, settings] : variants) {
-    BnbPlanner bnb(settings);
-    print_mission("24x24 E=96 6 targets", name, 10, mission_steps(s24, bnb, 10, 1, 0));
+  BnbPlanner by_default;
+  std::vector<std::unique_ptr<BnbPlanner>> planners;
+  std::vector<Planner*> others;
+  for (const auto& variant : variants) {
+    planners.push_back(std::make_unique<BnbPlanner>(variant.second));
+    others.push_back(planners.back().get());
   }
+  std::vector<StepStats> stats(others.size());
+  print_mission("24x24 E=96 6 targets", "default", 10, mission_steps(s24, by_default, 10, 1, 0, others, stats));
+  for (std::size_t k = 0; k < others.size(); ++k)
+    print_mission("24x24 E=96 6 targets", variants[k].first, 10, stats[k]);
   std::printf("\n");
 }
 
