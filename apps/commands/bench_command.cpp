@@ -308,9 +308,10 @@ void count_step(StepStats& st, const PlanResult& r) {
   st.within += r.proven_optimal() || gap <= 1e-3 + 1e-9;  // (slack for a within_gap step's rounding)
 }
 // The first `max_steps` planning steps (0: all) of a mission of `scenario` planned by `planner`.
-// With `same_states`, that planner solves each step's request too (after the mission's planner
-// on even steps, before it on odd ones), into `*same_stats`: two settings compared on the same
-// states, which a second mission would leave after its first step that ended at the limit.
+// Each of `others` solves every step's request too, into its `others_stats`: settings compared on
+// the same states, which a mission of their own would leave after its first step that ended at
+// the limit. The planners take turns going first (the order turns by one each step: the VM's
+// speed drifts within a minute); the mission follows `planner`'s plan.
 StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit, int threads, int max_steps,
                         std::span<Planner* const> others = {}, std::span<StepStats> others_stats = {}) {
   Mission mission(scenario);
@@ -323,8 +324,6 @@ StepStats mission_steps(const Scenario& scenario, Planner& planner, double limit
     PlanRequest request = mission.request(rewards);
     request.time_limit_s = limit;
     request.threads = threads;
-    // Every planner solves the step's request, in an order that turns by one each step (the VM's
-    // speed drifts within a minute: no planner always comes first); the driver's plan is taken.
     PlanResult driven;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = (i + static_cast<std::size_t>(st.steps)) % n;
