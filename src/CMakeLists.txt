@@ -51,6 +51,8 @@ add_library(eisp
 target_include_directories(eisp PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(eisp PRIVATE ${EISP_WARNINGS})
+# The descent's trial DP rounds upward (bnb_bound.cpp): nothing there may assume round-to-nearest.
+set_source_files_properties(planning/planners/bnb_bound.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
 # Position-independent, so that the Python module (a shared object) can link the static library.
 set_target_properties(eisp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # CBC's headers are third-party: include them as system headers so our -Werror does not apply.

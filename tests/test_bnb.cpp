@@ -552,6 +552,76 @@ TEST(BnbBound, TighteningLowersTheRootBoundAndKeepsItAboveTheOptimum) {
   EXPECT_GT(lowered, 10);
 }
 
+TEST(BnbBound, TheDescentsFloatTablesLieAboveTheSearchsAndCloseToThem) {
+  // Random multipliers at memory 2 and 4: every trial gain and every trial DP value (floats
+  // rounded upward) is at least the search's double for the same multipliers, within a few
+  // float steps of it, and so is the root bound.
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int i = 0; i < 40; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Built b = build(rng, 3 + i % 4, 3 + (i / 4) % 4, 10);
+    const PlanRequest request = b.request(b.dag.source());
+    BnbPlanner::Tables t;
+    bnb_bound::build(request, t);
+    if (i % 2 == 1) {
+      ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+    }
+    for (std::size_t k = 0; k < t.nu.size(); ++k)
+      if (t.nu[k] < t.delta[k]) t.nu[k] = (i % 3 == 0 ? 0.0 : unit(rng)) * t.delta[k];
+    bnb_bound::rebuild(request, t);
+    const double exact = bnb_bound::root_bound(request, t);
+    const double trial = bnb_bound::rebuild_trial(request, t);
+    const auto near = [](double above, double value) { return above - value <= 1e-5 * (1 + std::abs(value)); };
+    EXPECT_GE(trial, exact);
+    EXPECT_TRUE(near(trial, exact)) << trial << " vs " << exact;
+    ASSERT_EQ(t.trial_gain.size(), t.move_gain.size());
+    for (std::size_t k = 0; k < t.move_gain.size(); ++k) {
+      ASSERT_GE(static_cast<double>(t.trial_gain[k]), t.move_gain[k]) << "gain " << k;
+      ASSERT_TRUE(near(t.trial_gain[k], t.move_gain[k])) << "gain " << k;
+    }
+    for (std::size_t k = static_cast<std::size_t>(b.dag.source()) * t.slots;
+         k < static_cast<std::size_t>(b.dag.node_count()) * t.slots; ++k) {
+      const double value = t.to_go[k], above = t.trial_to_go[k];
+      if (std::isinf(value)) {
+        ASSERT_EQ(above, value) << "state " << k;  // (no path to a goal node in that slot)
+      } else {
+        ASSERT_GE(above, value) << "state " << k;
+        ASSERT_TRUE(near(above, value)) << "state " << k << ": " << above << " vs " << value;
+      }
+    }
+  }
+}
+
+TEST(BnbBound, ADescentOnTheTrialTablesLeavesTheSearchsAtItsBestMultipliers) {
+  // The 10x10 first step with 26 spare moves (optimum 21.268085): the memory-4 DP has more than
+  // kTrialStates states, so the descent there, towards the optimum, solves in the trial tables.
+  // It ends with the search's tables at the multipliers it returns the bound of, below where it
+  // began and above the optimum.
+  const auto step = first_step({10, 17 + 26});
+  PlanRequest request = step->request(600);
+  request.threads = 1;
+  const PlanResult best = BnbPlanner().solve(request);
+  ASSERT_TRUE(best.proven_optimal());
+  EXPECT_NEAR(best.objective, 21.268085, 1e-6);
+  const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
+  const double J0 = coverage.objective(std::vector<CellId>{request.dag->cell(request.source)});
+  BnbPlanner::Tables t;
+  bnb_bound::build(request, t);
+  const auto none = [](std::span<const ProductNode>) { return 0.0; };
+  const auto forever = std::chrono::steady_clock::time_point::max();
+  bnb_bound::tighten(request, t, best.objective - J0, 100, forever, none);
+  ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+  ASSERT_GE(static_cast<std::int64_t>(request.dag->node_count() - request.source) * t.slots, bnb_bound::kTrialStates);
+  const double before = bnb_bound::root_bound(request, t);
+  const double after = bnb_bound::tighten(request, t, best.objective - J0, 50, forever, none, {}, 1.0);
+  EXPECT_EQ(after, bnb_bound::root_bound(request, t));
+  bnb_bound::rebuild(request, t);  // the search's tables were those of t.nu
+  EXPECT_EQ(bnb_bound::root_bound(request, t), after);
+  EXPECT_LT(after, before - 1e-3);
+  EXPECT_GE(J0 + after, best.objective - 1e-9);
+}
+
 TEST(Bnb, ProvesTheTwentyByTwentyFirstStepWithSpareEnergy30) {
   // The optimum 13.001675 was first proven by the search without the Lagrangian bound
   // (350M nodes, 67 s); the Lagrangian bound lowers the root bound from 13.548 to ~13.07.

@@ -3,10 +3,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cfenv>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <thread>
+#include <type_traits>
 #include <utility>
 
 namespace eisp::bnb_bound {
@@ -253,25 +256,44 @@ bool build_credits(const PlanRequest& request, BnbPlanner::Tables& t, Clock::tim
 // 0.3.6").
 constexpr std::size_t kParallelCredits = 1 << 18;
 
-// move_gain[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu.
-bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
+// Upward rounding on this thread while it lives (the trial tables' sums and floats then stay
+// above the exact values: still bounds). The file is compiled with -frounding-math, so nothing
+// here assumes round-to-nearest.
+struct UpwardRounding {
+  int mode = std::fegetround();
+  UpwardRounding() { std::fesetround(FE_UPWARD); }
+  ~UpwardRounding() { std::fesetround(mode); }
+  UpwardRounding(const UpwardRounding&) = delete;
+  UpwardRounding& operator=(const UpwardRounding&) = delete;
+};
+
+// gains[z][m][s]: the move's credits, each level's Delta less its Lagrange share nu (t.move_gain,
+// or t.trial_gain: as floats, summed and rounded upward).
+template <class Gains>
+bool build_move_gains(BnbPlanner::Tables& t, Gains& gains, Clock::time_point deadline) {
   const BnbPlanner::Tables::Credits& lists = t.credits();
   const std::size_t moves = lists.first.size() - 1;
-  t.move_gain.resize(moves);
+  gains.resize(moves);
   std::vector<double> net(t.delta.size());  // per level: Delta - nu (one read per credit, not two)
   for (std::size_t i = 0; i < net.size(); ++i) net[i] = t.delta[i] - t.nu[i];
   const int threads = lists.level.size() > kParallelCredits ? t.threads : 1;
   std::atomic<bool> late = false;
+  constexpr bool upward = std::is_same_v<typename Gains::value_type, float>;
   t.pool->run(threads, [&](int part) {
+    std::optional<UpwardRounding> rounding;
+    if constexpr (upward) rounding.emplace();
     const std::size_t end = moves * (part + 1) / threads;
     for (std::size_t i = moves * part / threads; i < end; ++i) {
       if ((i & 16383) == 0 && (late || Clock::now() > deadline)) return void(late = true);
       double gain = 0;
       for (std::int32_t k = lists.first[i]; k < lists.first[i + 1]; ++k) gain += net[lists.level[k]];
-      t.move_gain[i] = gain;
+      gains[i] = static_cast<typename Gains::value_type>(gain);
     }
   });
   return !late;
+}
+bool build_move_gains(BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max()) {
+  return build_move_gains(t, t.move_gain, deadline);
 }
 
 // The slots of a memory of four (85), and where a move m takes slot s, as to_go_of unrolls it.
@@ -290,31 +312,33 @@ static_assert(kLongSlots == 85 && long_slots_unrolled());
 // One node of the backward DP over (node, direction into its cell): the best sum of move gains
 // from v to a goal node, per slot, from its successors' (which have higher indices). Slots is
 // 5 or 85 (loops the compiler unrolls), or 0: another count, read from the tables.
-template <int Slots>
-[[gnu::always_inline]] inline void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode v) {
+// T is double (to_go, move_gain) or float (trial_to_go, trial_gain: rounded upward by the caller).
+template <int Slots, class T>
+[[gnu::always_inline]] inline void to_go_of(const ProductDag& dag, const BnbPlanner::Tables& t, ProductNode v, T* table,
+                                            const T* gains) {
   const int slots = Slots > 0 ? Slots : t.slots;
-  double* out = &t.to_go[static_cast<std::size_t>(v) * slots];
-  std::fill(out, out + slots, 0.0);
+  T* out = &table[static_cast<std::size_t>(v) * slots];
+  std::fill(out, out + slots, T{0});
   if (dag.is_goal(v)) return;
-  std::fill(out, out + slots, kNegInf);
+  std::fill(out, out + slots, -std::numeric_limits<T>::infinity());
   const CellId y = dag.cell(v);
   for (ProductNode w : dag.successors(v)) {
     const CellId z = dag.cell(w);
     const int m = move_direction(y, z, t.cols);
-    const double* rest = &t.to_go[static_cast<std::size_t>(w) * slots];
-    const double* gain = &t.move_gain[(static_cast<std::size_t>(z) * 4 + m) * slots];
+    const T* rest = &table[static_cast<std::size_t>(w) * slots];
+    const T* gain = &gains[(static_cast<std::size_t>(z) * 4 + m) * slots];
     if constexpr (Slots == kSlots) {
       for (int s = 0; s < kSlots; ++s) out[s] = std::max(out[s], gain[s] + rest[m]);
     } else if constexpr (Slots == kLongSlots) {
       // The slots after m (long_slot_after): 4 -> m, c < 4 -> 5 + m + 4c, and the 16 slots
       // 5 + 16k + j of each k -> 21 + m + 4j, so those five blocks add the same 16 values.
-      double r[16];
+      T r[16];
       for (int j = 0; j < 16; ++j) r[j] = rest[21 + m + 4 * j];
       for (int c = 0; c < 4; ++c) out[c] = std::max(out[c], gain[c] + rest[5 + m + 4 * c]);
       out[kNoSlot] = std::max(out[kNoSlot], gain[kNoSlot] + rest[m]);
       for (int k = 0; k < 5; ++k) {
-        double* o = out + 5 + 16 * k;
-        const double* g = gain + 5 + 16 * k;
+        T* o = out + 5 + 16 * k;
+        const T* g = gain + 5 + 16 * k;
         for (int j = 0; j < 16; ++j) o[j] = std::max(o[j], g[j] + r[j]);
       }
     } else {
@@ -339,13 +363,31 @@ template <int Slots>
 #ifndef EISP_DP_CLONES
 #define EISP_DP_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
 #endif
-EISP_DP_CLONES void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
+template <class T>
+[[gnu::always_inline]] inline void to_go_of(const ProductDag& dag, const BnbPlanner::Tables& t, ProductNode first,
+                                            ProductNode last, T* table, const T* gains) {
   if (t.slots == kSlots)
-    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kSlots>(dag, t, v);
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kSlots>(dag, t, v, table, gains);
   else if (t.slots == kLongSlots)
-    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kLongSlots>(dag, t, v);
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<kLongSlots>(dag, t, v, table, gains);
   else
-    for (ProductNode v = last - 1; v >= first; --v) to_go_of<0>(dag, t, v);
+    for (ProductNode v = last - 1; v >= first; --v) to_go_of<0>(dag, t, v, table, gains);
+}
+EISP_DP_CLONES void to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
+  to_go_of(dag, t, first, last, t.to_go.get(), t.move_gain.data());
+}
+// In floats rounded upward (every sum at least the exact one: the table bounds the doubles' from
+// above).
+EISP_DP_CLONES void trial_to_go_of(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last) {
+  const UpwardRounding rounding;
+  to_go_of(dag, t, first, last, t.trial_to_go.get(), t.trial_gain.data());
+}
+// The DP over the nodes [first, last) of the search's table or the trial one.
+void dp_range(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode first, ProductNode last, bool trial) {
+  if (trial)
+    trial_to_go_of(dag, t, first, last);
+  else
+    to_go_of(dag, t, first, last);
 }
 
 // DPs with more states than this (nodes from the source x slots) run on every thread (below
@@ -355,7 +397,7 @@ constexpr std::int64_t kParallelDpWork = 1 << 19;
 // The DP level by level on `threads` threads: nodes are numbered by decreasing energy and every
 // edge lowers it, so the nodes of one energy are independent and their successors are done.
 bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode source, int threads,
-                    Clock::time_point deadline) {
+                    Clock::time_point deadline, bool trial) {
   std::vector<ProductNode> first{source};  // levels [first[k], first[k + 1])
   for (ProductNode v = source + 1; v < dag.node_count(); ++v)
     if (dag.energy(v) != dag.energy(v - 1)) first.push_back(v);
@@ -365,7 +407,7 @@ bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode so
   t.pool->run(threads, [&](int i) {
     while (level >= 0 && !late) {
       const ProductNode a = first[level], n = first[level + 1] - a;
-      to_go_of(dag, t, a + n * i / threads, a + n * (i + 1) / threads);
+      dp_range(dag, t, a + n * i / threads, a + n * (i + 1) / threads, trial);
       t.pool->arrive_and_wait([&] {
         --level;
         if (Clock::now() > deadline) late = true;
@@ -375,26 +417,35 @@ bool parallel_to_go(const ProductDag& dag, BnbPlanner::Tables& t, ProductNode so
   return !late;
 }
 
-// Backward DP over (node, direction into its cell): the best sum of move gains to a goal node.
-// Indices increase along edges, so one sweep from the last node down to the source suffices.
-bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
+// A table of `size` values at least (not value-initialised).
+template <class T>
+void reserve_table(std::unique_ptr<T[], HugePageDeleter<T>>& table, std::size_t& capacity, std::size_t size) {
+  if (capacity >= size) return;
+  table.reset(static_cast<T*>(allocate_pages(size * sizeof(T))));
+  capacity = size;
+}
+
+// Backward DP over (node, direction into its cell): the best sum of move gains to a goal node,
+// into to_go (or, with `trial`, trial_to_go from trial_gain). Indices increase along edges, so
+// one sweep from the last node down to the source suffices.
+bool build_to_go(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline, bool trial = false) {
   const ProductDag& dag = *request.dag;
   const auto start = Clock::now();
   const std::size_t size = static_cast<std::size_t>(dag.node_count()) * t.slots;
-  if (t.to_go_size < size) {
-    t.to_go.reset(static_cast<double*>(allocate_pages(size * sizeof(double))));
-    t.to_go_size = size;
-  }
+  if (trial)
+    reserve_table(t.trial_to_go, t.trial_to_go_size, size);
+  else
+    reserve_table(t.to_go, t.to_go_size, size);
   bool done = true;
   if (parallel_dp(request, t, t.slots)) {
-    done = parallel_to_go(dag, t, request.source, t.threads, deadline);
+    done = parallel_to_go(dag, t, request.source, t.threads, deadline, trial);
   } else {
     for (ProductNode last = dag.node_count(); last > request.source && done; last -= 4096) {
-      to_go_of(dag, t, std::max(request.source, last - 4096), last);
+      dp_range(dag, t, std::max(request.source, last - 4096), last, trial);
       done = Clock::now() <= deadline;
     }
   }
-  t.dp_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  (trial ? t.trial_dp_seconds : t.dp_seconds) = std::chrono::duration<double>(Clock::now() - start).count();
   return done;
 }
 
@@ -419,8 +470,10 @@ std::vector<std::int8_t> root_nearest(const PlanRequest& request, const BnbPlann
 
 // The DP's best plan from the source (following to_go) into `plan`, and how often it credits
 // each level into `credits`.
-void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::vector<ProductNode>& plan,
-                  std::vector<std::int32_t>& credits) {
+// (From the trial tables with `trial`.)
+template <class T>
+void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, const T* table, const T* gains,
+                  std::vector<ProductNode>& plan, std::vector<std::int32_t>& credits) {
   const ProductDag& dag = *request.dag;
   std::fill(credits.begin(), credits.end(), 0);
   plan.assign(1, request.source);
@@ -433,8 +486,8 @@ void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::
     for (ProductNode w : dag.successors(v)) {
       const int m = move_direction(dag.cell(v), dag.cell(w), t.cols);
       const int after = t.next(m, slot);
-      const double got = t.move_gain[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * t.slots + slot] +
-                         t.to_go[static_cast<std::size_t>(w) * t.slots + after];
+      const double got = static_cast<double>(gains[(static_cast<std::size_t>(dag.cell(w)) * 4 + m) * t.slots + slot]) +
+                         static_cast<double>(table[static_cast<std::size_t>(w) * t.slots + after]);
       if (got > best) best = got, next = w, next_m = m, next_slot = after;
     }
     const std::size_t move = (static_cast<std::size_t>(dag.cell(next)) * 4 + next_m) * t.slots + slot;
@@ -445,12 +498,23 @@ void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, std::
   }
 }
 
-// root_bound with the root's nearest distances given (tighten evaluates it once per DP solve).
-double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const std::vector<std::int8_t>& nearest) {
+void best_dp_plan(const PlanRequest& request, const BnbPlanner::Tables& t, bool trial, std::vector<ProductNode>& plan,
+                  std::vector<std::int32_t>& credits) {
+  if (trial)
+    best_dp_plan(request, t, t.trial_to_go.get(), t.trial_gain.data(), plan, credits);
+  else
+    best_dp_plan(request, t, t.to_go.get(), t.move_gain.data(), plan, credits);
+}
+
+// root_bound with the root's nearest distances given (tighten evaluates it once per DP solve),
+// of the trial tables with `trial`.
+double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t, const std::vector<std::int8_t>& nearest,
+                  bool trial = false) {
   double M = 0;
   for (CellId c = 0; c < static_cast<CellId>(nearest.size()); ++c)
     M += t.nu_prefix[static_cast<std::size_t>(c) * (t.D + 2) + nearest[c]];
-  return M + t.to_go[static_cast<std::size_t>(request.source) * t.slots + kNoSlot];
+  const std::size_t root = static_cast<std::size_t>(request.source) * t.slots + kNoSlot;
+  return M + (trial ? static_cast<double>(t.trial_to_go[root]) : t.to_go[root]);
 }
 
 // The slots of a memory and their transitions.
@@ -468,11 +532,11 @@ namespace {
 
 constexpr int kLong = 4;
 
-// Whether the tables of a memory of four fit in max_mb: the DP's, and the credit lists, about 17x
-// memory 2's (85 slots for 5, each crediting fewer levels).
+// Whether the tables of a memory of four fit in max_mb: the DP's (the search's and the trial
+// one), and the credit lists, about 17x memory 2's (85 slots for 5, each crediting fewer levels).
 bool long_memory_fits(const PlanRequest& request, const BnbPlanner::Tables& t, double max_mb) {
   const double nodes = request.dag->node_count() - request.source;
-  const double bytes = nodes * slot_count(kLong) * sizeof(double) +
+  const double bytes = nodes * slot_count(kLong) * (sizeof(double) + sizeof(float)) +
                        17.0 * static_cast<double>(t.credit_lists[0].level.size() + t.credit_lists[0].first.size()) *
                            sizeof(std::int32_t);
   return bytes <= max_mb * (1 << 20);
@@ -602,6 +666,13 @@ bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_poin
   return build_to_go(request, t, deadline);
 }
 
+double rebuild_trial(const PlanRequest& request, BnbPlanner::Tables& t) {
+  build_prefix(t);
+  build_move_gains(t, t.trial_gain, Clock::time_point::max());
+  build_to_go(request, t, Clock::time_point::max(), true);
+  return root_bound(request, t, root_nearest(request, t), true);
+}
+
 bool build(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   build_terms(request, t);
   set_memory(t, 2);
@@ -640,29 +711,45 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   constexpr double kDpMargin = 1.25;  // a DP may take this much longer than the last one
   const auto nearest = root_nearest(request, t);
   const int D = t.D, cells = static_cast<int>(nearest.size());
+  // The multipliers of the search's tables (to_go, move_gain): the trial ones go to the trial
+  // tables, and only the best of them, at the end, to the search's.
+  const std::vector<double> table_nu = t.nu;
   std::vector<double> best_nu = t.nu;
+  bool trial = false;  // whether t.nu is in the trial tables (else in the search's)
+  // Small DPs solve in the search's tables (the trial tables' saving there is less than the
+  // extra DP at the end and their pages' first touch).
+  const bool trials = static_cast<std::int64_t>(request.dag->node_count() - request.source) * t.slots >= kTrialStates;
   double best = root_bound(request, t, nearest);
   double theta = first_theta;
   int stall = 0;
   std::vector<std::int32_t> credits(t.nu.size(), 0);
   std::vector<ProductNode> plan;
-  // An iteration ends with a DP (and the descent, if it ends above the best, with another one to
-  // restore the best multipliers): it starts only if both are expected to end in time.
-  const auto dp_fits = [&](double dps, Clock::time_point by) {
-    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(dps * kDpMargin * t.dp_seconds)) <=
+  // An iteration ends with a trial DP (and the descent with a DP of the search's table, unless
+  // its best multipliers are the first): it starts only if both are expected to end in time. The
+  // trial DP's time is the double one's until one was measured.
+  double trial_seconds = t.dp_seconds;
+  const auto fits = [&](double seconds, Clock::time_point by) {
+    return Clock::now() +
+               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds * kDpMargin)) <=
            by;
+  };
+  const auto try_nu = [&] {
+    if (!trials) return void(rebuild(request, t));
+    rebuild_trial(request, t);
+    trial = true;
+    trial_seconds = t.trial_dp_seconds;
   };
   // A warm start (the last step's multipliers): the descent goes on from there, on the levels
   // still free (not fixed at Delta by the root's view); the cold multipliers stay the best until
   // the warm ones bound lower.
-  if (start.size() == t.nu.size() && dp_fits(3, deadline)) {
+  if (start.size() == t.nu.size() && fits(2 * trial_seconds + t.dp_seconds, deadline)) {
     for (std::size_t i = 0; i < t.nu.size(); ++i)
       if (t.nu[i] < t.delta[i]) t.nu[i] = std::clamp(start[i], 0.0, t.delta[i]);
-    rebuild(request, t);
+    try_nu();
   }
-  for (int it = 0; it < iterations && dp_fits(2, deadline); ++it) {
-    const double L = root_bound(request, t, nearest);
+
+  for (int it = 0; it < iterations && fits(trial_seconds + t.dp_seconds, deadline); ++it) {
+    const double L = root_bound(request, t, nearest, trial);
     if (L < best - 1e-12) {
       best = L;
       best_nu = t.nu;
@@ -671,7 +758,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
       theta /= 2;
       stall = 0;
     }
-    best_dp_plan(request, t, plan, credits);
+    best_dp_plan(request, t, trial, plan, credits);
     target = std::max(target, on_plan(plan));
     if (L - target <= kClose * std::max(1.0, std::abs(target)) || theta < kMinTheta) break;
     double norm = 0;
@@ -690,15 +777,27 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
         t.nu[i] = std::clamp(t.nu[i] - step * (1.0 - credits[i]), 0.0, t.delta[i]);
       }
     }
-    rebuild(request, t);
+    try_nu();
   }
-  if (t.nu != best_nu) {
+  // The search's tables at the best multipliers; without time for their DP, at the first ones
+  // (its tables are still theirs: just as valid a bound, less tight).
+  if (!trials) {
+    if (t.nu == best_nu) return best;
     // Without time to restore them, the current multipliers bound just as validly (less tightly).
-    if (!dp_fits(1, std::max(deadline, restore_by))) return root_bound(request, t, nearest);
+    if (!fits(t.dp_seconds, std::max(deadline, restore_by))) return root_bound(request, t, nearest);
+    t.nu = std::move(best_nu);
+    rebuild(request, t);
+    return best;
+  }
+  if (best_nu == table_nu || !fits(t.dp_seconds, std::max(deadline, restore_by))) {
+    if (!trial) return best;
+    t.nu = table_nu;
+    build_prefix(t);
+  } else {
     t.nu = std::move(best_nu);
     rebuild(request, t);
   }
-  return best;
+  return root_bound(request, t, nearest);
 }
 
 }  // namespace eisp::bnb_bound

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <thread>
@@ -104,6 +105,14 @@ void take_descent(BnbPlanner::Tables& t, BnbPlanner::Tables& descent, bool lengt
 // Rebuilds the tables that depend on the multipliers nu (after they changed); false (the DP's
 // table unusable) when `deadline` passed first.
 bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline = Clock::time_point::max());
+
+// The descent's trial tables (Tables::trial_gain, trial_to_go) for the multipliers nu: the move
+// gains and the DP as rebuild makes them, in floats summed and rounded upward, so that each value
+// is at least the search's table's for the same multipliers (a bound still, a little looser).
+// tighten solves its trial multipliers there when the DP has kTrialStates states or more, and
+// only the best in the search's tables. Returns root_bound of the trial tables.
+inline constexpr std::int64_t kTrialStates = 1 << 16;
+double rebuild_trial(const PlanRequest& request, BnbPlanner::Tables& t);
 
 // The bound on what the DP's (ordinary) cells can add to the root's coverage:
 // the unreached levels' Lagrange shares + the DP's best sum of credits to a goal node.

@@ -168,6 +168,14 @@ class BnbPlanner final : public Planner {
     std::unique_ptr<double[], HugePageDeleter<double>> long_to_go;
     std::size_t long_to_go_size = 0;
     double dp_seconds = 0;  // how long the last DP over to_go took
+    // The DP of the subgradient descent's trial multipliers (bnb_bound::tighten): floats rounded
+    // upward (so still a bound), half the memory traffic of to_go; only its best multipliers'
+    // table is built in doubles, for the search (a float's rounding would keep it from pruning
+    // the subtrees of plans that tie with the incumbent).
+    PageVector<float> trial_gain;
+    std::unique_ptr<float[], HugePageDeleter<float>> trial_to_go;
+    std::size_t trial_to_go_size = 0;
+    double trial_dp_seconds = 0;  // how long the last DP over trial_to_go took
     // The few high-reward cells: their Lagrange shares and capacity count only while they are
     // still within reach (the others' are kept as running sums by the search).
     std::vector<std::int32_t> high_index;  // per cell: index in high_cells, or -1 (DP cells)
