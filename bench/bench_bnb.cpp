@@ -72,7 +72,8 @@ void BM_BnbLagrangianBound(benchmark::State& state) {
 BENCHMARK(BM_BnbLagrangianBound)->Args({10, 20})->Args({20, 30})->Args({32, 30})->Unit(benchmark::kMillisecond);
 
 // One DP solve of the bound (the tables rebuilt for the multipliers, as each iteration of the
-// subgradient descent does) at memory 2 or 4, on one thread. Args: n, spare, memory.
+// subgradient descent does) at memory 2 or 4, on one thread, in the search's double tables or
+// (trial 1) the descent's float ones (docs/design.md 29). Args: n, spare, memory, trial.
 void BM_BnbBoundDp(benchmark::State& state) {
   const auto step = first_step_of(state);
   eisp::PlanRequest request = step->request(600);
@@ -82,19 +83,28 @@ void BM_BnbBoundDp(benchmark::State& state) {
   eisp::bnb_bound::build(request, tables);
   if (state.range(2) == 4 && !eisp::bnb_bound::lengthen_memory(request, tables, 4096))
     state.SkipWithError("memory 4 does not fit");
+  const bool trial = state.range(3) != 0;
   for (auto _ : state) {
-    eisp::bnb_bound::rebuild(request, tables);
+    if (trial)
+      benchmark::DoNotOptimize(eisp::bnb_bound::rebuild_trial(request, tables));
+    else
+      eisp::bnb_bound::rebuild(request, tables);
     benchmark::DoNotOptimize(tables.to_go[static_cast<std::size_t>(request.source) * tables.slots]);
   }
   state.counters["dp_states"] = static_cast<double>(request.dag->node_count() - request.source) * tables.slots;
-  state.counters["to_go_ms"] = 1e3 * tables.dp_seconds;  // of the last solve: the DP without the move gains
+  // of the last solve: the DP without the move gains
+  state.counters["to_go_ms"] = 1e3 * (trial ? tables.trial_dp_seconds : tables.dp_seconds);
 }
 BENCHMARK(BM_BnbBoundDp)
-    ->Args({10, 26, 2})
-    ->Args({10, 26, 4})
-    ->Args({20, 40, 2})
-    ->Args({20, 40, 4})
-    ->Args({32, 30, 4})
+    ->ArgNames({"n", "spare", "memory", "trial"})
+    ->Args({10, 26, 2, 0})
+    ->Args({10, 26, 4, 0})
+    ->Args({10, 26, 4, 1})
+    ->Args({20, 40, 2, 0})
+    ->Args({20, 40, 4, 0})
+    ->Args({20, 40, 4, 1})
+    ->Args({32, 30, 4, 0})
+    ->Args({32, 30, 4, 1})
     ->Unit(benchmark::kMillisecond);
 
 // `bench_bnb --probe N SPARE REPEATS [TIME_LIMIT_S [THREADS]]`: fixed repeats of one solve,
