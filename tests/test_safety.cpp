@@ -2,13 +2,16 @@
 // limit on a large world, still returns a valid plan to the goal with a proven bound and says it
 // stopped, and a whole mission under such limits reaches the goal without running out of energy.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "eisp/evaluation/scenario_generator.h"
 #include "eisp/io/scenario_io.h"
@@ -190,13 +193,33 @@ struct LimitCase {
 
 class TimeLimitHolds : public testing::TestWithParam<LimitCase> {};
 
+// The CPU time the VM's host has stolen from this machine so far, in ms (the steal column of
+// /proc/stat's first line, summed over the CPUs; 0 where there is none). A step's own clock
+// runs on while the host runs others, so that time is no part of what the planner spent.
+double stolen_ms() {
+  std::ifstream in("/proc/stat");
+  std::string cpu;
+  std::vector<double> ticks(8, 0.0);  // user nice system idle iowait irq softirq steal
+  if (!(in >> cpu) || cpu != "cpu") return 0;
+  for (double& t : ticks)
+    if (!(in >> t)) return 0;
+  return ticks[7] * 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   const Scenario scenario = generate_scenario({100, 100, 350, 6}, 3);
   auto planner = make_planner(GetParam().backend);
   const auto to_goal = scenario.grid.least_energy_to(scenario.goal);
   Mission mission(scenario);
   int steps = 0, checked = 0;
-  for (double limit : {0.1, 0.05, 0.2, 0.05, 0.1, 0.05}) {
+  const double tick_ms = 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+  // bnb's last step has a long limit, within which it builds its tables whatever the host takes.
+  // (Not for milp: at 2 s on this world its model is built in time, and CBC's loading and root LP
+  // then took 20 s more, 2026-12-20. An open defect of issue 15: docs/benchmarks.md.)
+  constexpr double kLong = 2.0;
+  std::vector<double> limits{0.1, 0.05, 0.2, 0.05, 0.1, 0.05};
+  if (GetParam().backend == "bnb") limits.push_back(kLong);
+  for (double limit : limits) {
     mission.arrive();
     if (steps == 0) {
       // A new planner first allocates its tables for this world (a one-off, ~10-30 ms here);
@@ -215,21 +238,32 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
     request.time_limit_s = limit;
     request.threads = GetParam().threads;
     request.horizon = GetParam().horizon;
+    const double stolen_before = stolen_ms();
     const PlanResult plan = planner->solve(request);
+    // What the host took during the step (counted in whole ticks: one more for the rounding).
+    const double stolen = stolen_ms() - stolen_before;
+    const double host = stolen > 0 ? stolen + tick_ms : 0;
     test::expect_valid_plan(request, plan);
-    EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5) << to_string(plan.status);
+    EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5 + host)
+        << to_string(plan.status) << ", host took " << host << " ms";
     // bnb returns the incumbent its search ended with (when its tables were built in time).
-    if (const auto* bnb = dynamic_cast<const BnbPlanner*>(planner.get()); bnb && std::isfinite(bnb->search_best())) {
-      EXPECT_NEAR(plan.objective, bnb->search_best(), 1e-9 * std::max(1.0, plan.objective));
-      ++checked;
+    if (const auto* bnb = dynamic_cast<const BnbPlanner*>(planner.get())) {
+      if (std::isfinite(bnb->search_best())) {
+        EXPECT_NEAR(plan.objective, bnb->search_best(), 1e-9 * std::max(1.0, plan.objective));
+        ++checked;
+      } else {
+        EXPECT_LT(limit, kLong) << "no bound tables within " << limit << " s";
+      }
     }
     mission.advance(plan);
     EXPECT_GE(mission.motion_energy_left(), to_goal[mission.cell()]);
     ++steps;
   }
-  // Not vacuous: bnb built its tables in time on most of the steps (all 6 on the 2-core VM).
+  // Not vacuous: bnb built its tables in time on the last step at least (and on all 7 on the
+  // 2-core VM when its host takes nothing; with 45% of the CPU time stolen, a 100x100 DP took
+  // 120-350 ms on two threads against 16 ms, and the short steps ended before their tables).
   if (GetParam().backend == "bnb") {
-    EXPECT_GE(checked, 2);
+    EXPECT_GE(checked, 1);
   }
 }
 
