@@ -214,8 +214,8 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   int steps = 0, checked = 0;
   const double tick_ms = 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
   // bnb's last step has a long limit, within which it builds its tables whatever the host takes.
-  // (Not for milp: at 2 s on this world its model is built in time, and CBC's loading and root LP
-  // then took 20 s more, 2026-12-20. An open defect of issue 15: docs/benchmarks.md.)
+  // (Not for milp: at 2 s on this world its model is built in time, and the step then took 20 s
+  // more in CBC, 2026-12-20. An open defect of issue 15: docs/benchmarks.md.)
   constexpr double kLong = 2.0;
   std::vector<double> limits{0.1, 0.05, 0.2, 0.05, 0.1, 0.05};
   if (GetParam().backend == "bnb") limits.push_back(kLong);
