@@ -85,11 +85,12 @@ void BM_BnbBoundDp(benchmark::State& state) {
     state.SkipWithError("memory 4 does not fit");
   const bool trial = state.range(3) != 0;
   for (auto _ : state) {
-    if (trial)
+    if (trial) {
       benchmark::DoNotOptimize(eisp::bnb_bound::rebuild_trial(request, tables));
-    else
+    } else {
       eisp::bnb_bound::rebuild(request, tables);
-    benchmark::DoNotOptimize(tables.to_go[static_cast<std::size_t>(request.source) * tables.slots]);
+      benchmark::DoNotOptimize(tables.to_go[static_cast<std::size_t>(request.source) * tables.slots]);
+    }
   }
   state.counters["dp_states"] = static_cast<double>(request.dag->node_count() - request.source) * tables.slots;
   // of the last solve: the DP without the move gains

@@ -666,10 +666,19 @@ bool rebuild(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_poin
   return build_to_go(request, t, deadline);
 }
 
-double rebuild_trial(const PlanRequest& request, BnbPlanner::Tables& t) {
+namespace {
+
+// rebuild_trial without its root bound (tighten has the root's nearest distances at hand).
+void build_trial_tables(const PlanRequest& request, BnbPlanner::Tables& t) {
   build_prefix(t);
   build_move_gains(t, t.trial_gain, Clock::time_point::max());
   build_to_go(request, t, Clock::time_point::max(), true);
+}
+
+}  // namespace
+
+double rebuild_trial(const PlanRequest& request, BnbPlanner::Tables& t) {
+  build_trial_tables(request, t);
   return root_bound(request, t, root_nearest(request, t), true);
 }
 
@@ -735,7 +744,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   };
   const auto try_nu = [&] {
     if (!trials) return void(rebuild(request, t));
-    rebuild_trial(request, t);
+    build_trial_tables(request, t);
     trial = true;
     trial_seconds = t.trial_dp_seconds;
   };
@@ -779,23 +788,15 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
     }
     try_nu();
   }
-  // The search's tables at the best multipliers; without time for their DP, at the first ones
-  // (its tables are still theirs: just as valid a bound, less tight).
-  if (!trials) {
-    if (t.nu == best_nu) return best;
-    // Without time to restore them, the current multipliers bound just as validly (less tightly).
-    if (!fits(t.dp_seconds, std::max(deadline, restore_by))) return root_bound(request, t, nearest);
+  // The search's tables at the best multipliers. They hold the current ones, or after a trial the
+  // first ones; without time for a DP they stay as they are (just as valid a bound, less tight).
+  const std::vector<double>& held = trial ? table_nu : t.nu;
+  if (best_nu != held && fits(t.dp_seconds, std::max(deadline, restore_by))) {
     t.nu = std::move(best_nu);
     rebuild(request, t);
-    return best;
-  }
-  if (best_nu == table_nu || !fits(t.dp_seconds, std::max(deadline, restore_by))) {
-    if (!trial) return best;
+  } else if (trial) {
     t.nu = table_nu;
     build_prefix(t);
-  } else {
-    t.nu = std::move(best_nu);
-    rebuild(request, t);
   }
   return root_bound(request, t, nearest);
 }
