@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 # tests run no slower (docs/design.md 28).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEISP_SANITIZE=ON -DEISP_BUILD_BENCHMARKS=OFF \
   -DCMAKE_CXX_FLAGS="-Wno-restrict" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
-targets=(eisp_cli test_model test_planners test_mission test_policies test_io test_bnb test_errors test_safety)
+targets=(eisp_cli test_model test_planners test_mission test_policies test_io test_bnb test_child_process test_errors test_safety)
 cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 # Any report fails its test: halt at the first error, leaks included.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"

@@ -23,6 +23,7 @@ add_library(eisp
   planning/planners/bnb_bound.cpp
   planning/planners/huge_pages.cpp
   planning/planners/worker_pool.cpp
+  planning/planners/child_process.cpp
   planning/planners/bnb_runtime_instances.cpp
   world/world.cpp
   world/sensor.cpp

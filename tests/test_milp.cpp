@@ -110,6 +110,18 @@ TEST(Milp, ModelSizeOnHandCountedCorridor) {
   EXPECT_EQ(r.cells.back(), 2);
 }
 
+// The model and CBC run in a child process (docs/design.md 30): its CPU time is reported, which
+// the caller's process clock does not see, and is no more than the step's wall time (CBC runs on
+// one thread) and above zero.
+TEST(Milp, AStepReportsTheCpuTimeOfItsChildProcess) {
+  const Instance in = corridor();
+  MilpPlanner milp;
+  const PlanResult r = milp.solve(in.request(in.dag.source()));
+  ASSERT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_GT(r.child_cpu_ms, 0);
+  EXPECT_LE(r.child_cpu_ms, r.solve_ms);
+}
+
 TEST(Milp, SourceAtGoalNeedsNoSolver) {
   const Instance in = corridor();
   const ProductNode goal_node = in.dag.find(2, 2);
@@ -121,6 +133,7 @@ TEST(Milp, SourceAtGoalNeedsNoSolver) {
   EXPECT_NEAR(r.objective, 1.5, 1e-12);  // from the goal: cell 2 (weight 1) and cell 1 (0.5)
   EXPECT_DOUBLE_EQ(r.bound, r.objective);
   EXPECT_EQ(r.binaries, 0);
+  EXPECT_EQ(r.child_cpu_ms, 0);  // no child
 }
 
 Instance larger_instance(int n, int slack, unsigned seed) {

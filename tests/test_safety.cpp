@@ -213,12 +213,12 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   Mission mission(scenario);
   int steps = 0, checked = 0;
   const double tick_ms = 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
-  // bnb's last step has a long limit, within which it builds its tables whatever the host takes.
-  // (Not for milp: at 2 s on this world its model is built in time, and the step then took 20 s
-  // more in CBC, 2026-12-20. An open defect of issue 15: docs/benchmarks.md.)
+  // The last step has a long limit, within which bnb builds its tables whatever the host takes,
+  // and milp builds its model and then has CBC stopped (it loads the model and sets up its
+  // heuristics for longer than that on this world, without looking at the clock).
   constexpr double kLong = 2.0;
   std::vector<double> limits{0.1, 0.05, 0.2, 0.05, 0.1, 0.05};
-  if (GetParam().backend == "bnb") limits.push_back(kLong);
+  if (GetParam().backend != "brute") limits.push_back(kLong);
   for (double limit : limits) {
     mission.arrive();
     if (steps == 0) {
@@ -255,14 +255,18 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
         EXPECT_LT(limit, kLong) << "no bound tables within " << limit << " s";
       }
     }
+    if (GetParam().backend == "milp" && limit == kLong) {
+      EXPECT_GT(plan.binaries, 0) << "no model within " << limit << " s";
+      ++checked;
+    }
     mission.advance(plan);
     EXPECT_GE(mission.motion_energy_left(), to_goal[mission.cell()]);
     ++steps;
   }
-  // Not vacuous: bnb built its tables in time on the last step at least (and on all 7 on the
-  // 2-core VM when its host takes nothing; with 45% of the CPU time stolen, a 100x100 DP took
-  // 120-350 ms on two threads against 16 ms, and the short steps ended before their tables).
-  if (GetParam().backend == "bnb") {
+  // Not vacuous: milp built its model on the last step, and bnb built its tables in time on it at least (and on all 7
+  // on the 2-core VM when its host takes nothing; with 45% of the CPU time stolen, a 100x100 DP took 120-350 ms on two
+  // threads against 16 ms, and the short steps ended before their tables).
+  if (GetParam().backend != "brute") {
     EXPECT_GE(checked, 1);
   }
 }

@@ -47,7 +47,7 @@ struct Row {
   int nodes = 0, edges = 0;
   int binaries = 0, continuous = 0;
   std::optional<double> cbc_s;  // median wall time; none when not run
-  double cbc_cpu_s = 0;         // median process CPU time
+  double cbc_cpu_s = 0;         // median CPU time (this process and the step's child)
   bool cbc_capped = false;      // stopped at the time limit
   double bnb_ms = 0;            // median wall time
   double bnb_cpu_ms = 0;        // median process CPU time
@@ -148,7 +148,7 @@ Row measure(const std::string& table, const RuntimeCase& c, bool with_cbc, const
   for (int k = 0; k < args.repeats; ++k) {
     const double cpu0 = cpu_seconds();
     const PlanResult m = milp->solve(step->request(args.cbc_time_limit));
-    cpu.push_back(cpu_seconds() - cpu0);
+    cpu.push_back(cpu_seconds() - cpu0 + m.child_cpu_ms / 1000);  // CBC runs in a child process
     row.binaries = m.binaries;
     row.continuous = m.continuous;
     times.push_back(m.solve_ms / 1000);

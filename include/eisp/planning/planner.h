@@ -64,6 +64,9 @@ struct PlanResult {
   int binaries = 0;
   int continuous = 0;
   int constraints = 0;
+  // CPU time of the child process the step ran in (milp: docs/design.md 30), which the caller's
+  // process clock does not count; 0 otherwise.
+  double child_cpu_ms = 0;
 };
 
 class Planner {

@@ -8,7 +8,7 @@
 #include <CbcHeuristicLocal.hpp>
 #include <CbcModel.hpp>
 #include <ClpSimplex.hpp>
-#include <CoinPackedMatrix.hpp>
+#include <CoinTypes.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <algorithm>
 #include <chrono>
@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "eisp/input_error.h"
+#include "eisp/planning/planners/child_process.h"
 
 namespace eisp {
 
@@ -145,19 +146,22 @@ void add_coverage(const Coverage& coverage, Layout& lay, Formulation& f, Watch& 
   }
 }
 
+// False for a model far too large for the time left, which is not started (measured: building
+// takes about 0.2 us per node of the sub-DAG on the 2-vCPU VM of docs/benchmarks.md).
+bool model_may_fit(const PlanRequest& request, Clock::time_point deadline) {
+  constexpr double kSecondsPerNode = 0.2e-6;
+  const double nodes = request.dag->node_count() - request.source;
+  return Clock::now() +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(nodes * kSecondsPerNode)) <=
+         deadline;
+}
+
 // The model, or none when `deadline` passed while it was being built.
 std::optional<Layout> build_model(const PlanRequest& request, const Coverage& coverage, Formulation& f,
                                   Clock::time_point deadline) {
   const ProductDag& dag = *request.dag;
   Watch late{deadline};
-  // A model far too large for the time left is not started (measured: building takes about
-  // 0.2 us per node of the sub-DAG on the 2-vCPU VM of docs/benchmarks.md).
-  constexpr double kSecondsPerNode = 0.2e-6;
   const double nodes = dag.node_count() - request.source;
-  if (Clock::now() +
-          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(nodes * kSecondsPerNode)) >
-      deadline)
-    return {};
   // Reserved up front (an upper bound), so that no vector's growth copies a large model at once.
   const double edges = static_cast<double>(dag.edge_count()) * nodes / dag.node_count();
   const auto cols = static_cast<std::size_t>(edges + nodes + request.grid->size() * 14.0);
@@ -274,12 +278,45 @@ bool solve_root_lp(CbcModel& model, double seconds_left) {
   return clp->status() == 0;  // what OsiClpSolverInterface::isProvenOptimal() tests
 }
 
+// The rows' triplets as Clp's column-ordered matrix, each column's rows in increasing order: a
+// counting sort, where CoinPackedMatrix's triplet constructor sorts them (3.7 s of a 100x100
+// world's 2 s step, 2026-12-20).
+struct ColumnMatrix {
+  std::vector<CoinBigIndex> start;
+  std::vector<int> row;
+  std::vector<double> value;
+};
+
+ColumnMatrix by_column(const Formulation& f) {
+  ColumnMatrix m;
+  m.start.assign(f.cols() + 1, 0);
+  for (int c : f.trip_col) ++m.start[c + 1];
+  for (int c = 0; c < f.cols(); ++c) m.start[c + 1] += m.start[c];
+  m.row.resize(f.trip_col.size());
+  m.value.resize(f.trip_col.size());
+  std::vector<CoinBigIndex> next(m.start.begin(), m.start.end() - 1);
+  for (std::size_t k = 0; k < f.trip_col.size(); ++k) {
+    const CoinBigIndex at = next[f.trip_col[k]]++;
+    m.row[at] = f.trip_row[k];
+    m.value[at] = f.trip_val[k];
+  }
+  for (int c = 0; c < f.cols(); ++c)  // a handful of rows each: an insertion sort
+    for (CoinBigIndex i = m.start[c] + 1; i < m.start[c + 1]; ++i)
+      for (CoinBigIndex j = i; j > m.start[c] && m.row[j - 1] > m.row[j]; --j) {
+        std::swap(m.row[j - 1], m.row[j]);
+        std::swap(m.value[j - 1], m.value[j]);
+      }
+  return m;
+}
+
 CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layout& lay, Clock::time_point deadline) {
-  const CoinPackedMatrix matrix(true, f.trip_row.data(), f.trip_col.data(), f.trip_val.data(),
-                                static_cast<CoinBigIndex>(f.trip_val.size()));
   OsiClpSolverInterface solver;
   silence(solver);
-  solver.loadProblem(matrix, f.col_lb.data(), f.col_ub.data(), f.cost.data(), f.row_lb.data(), f.row_ub.data());
+  {
+    const ColumnMatrix m = by_column(f);
+    solver.loadProblem(f.cols(), f.rows(), m.start.data(), m.row.data(), m.value.data(), f.col_lb.data(),
+                       f.col_ub.data(), f.cost.data(), f.row_lb.data(), f.row_ub.data());
+  }
   solver.setInteger(f.integer_cols.data(), static_cast<int>(f.integer_cols.size()));
   CbcModel model(solver);
   configure(model, request);
@@ -291,7 +328,6 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   // The warm start goes in after the root LP: as an incumbent it sets a cutoff, and an LP whose
   // optimum equals the warm start's value would then stop at that limit unproven.
   const bool lp_solved = solve_root_lp(model, seconds_left());
-  if (warm) model.setBestSolution(warm->data(), f.cols(), COIN_DBL_MAX, true);
   if (!lp_solved || seconds_left() <= 0) {
     // No time for the tree: the LP optimum (if reached) still bounds J; the warm start is the plan.
     if (lp_solved) out.bound = -model.solver()->getObjValue();
@@ -299,6 +335,8 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
     out.status = PlanStatus::time_limit;
     return out;
   }
+  // (CBC checks the warm start with an LP of its own: 4.7 s on a 100x100 world, so only for the tree.)
+  if (warm) model.setBestSolution(warm->data(), f.cols(), COIN_DBL_MAX, true);
   model.setMaximumSeconds(seconds_left());
   model.branchAndBound();
   out.nodes = model.getNodeCount();
@@ -337,17 +375,44 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
   }
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
-  Formulation f;
-  const std::optional<Layout> lay = build_model(request, coverage, f, deadline);
-  result.binaries = static_cast<int>(f.integer_cols.size());
-  result.continuous = f.cols() - result.binaries;
-  result.constraints = f.rows();
-  // Loading the model into CBC takes about as long as building it and does not watch the clock:
-  // it starts only if that much time is left.
-  const auto built = Clock::now();
-  const bool fits = lay && built + (built - start) < deadline;
-  const CbcOutcome out =
-      fits ? run_cbc(request, f, *lay, deadline) : CbcOutcome{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
+  CbcOutcome out{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
+  if (model_may_fit(request, deadline)) {
+    // The model and CBC in a child process (docs/design.md 30), which sends the model's size once
+    // built and then CBC's outcome. CBC's own limits end a little late: the child has half the
+    // step's slack (5% of the limit) for that before it is killed.
+    const auto kill_at = deadline + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(0.05 * request.time_limit_s));
+    const ChildResult child = run_in_child(
+        [&](const ChildPipe& pipe) {
+          Formulation f;
+          const std::optional<Layout> lay = build_model(request, coverage, f, deadline);
+          const int binaries = static_cast<int>(f.integer_cols.size());
+          pipe.send(MessageWriter().put(binaries).put(f.cols() - binaries).put(f.rows()).bytes());
+          if (!lay) return;
+          const CbcOutcome o = run_cbc(request, f, *lay, deadline);
+          pipe.send(MessageWriter()
+                        .put(o.status)
+                        .put(o.bound)
+                        .put(o.nodes)
+                        .put_all(std::span<const ProductNode>(o.path))
+                        .bytes());
+        },
+        kill_at);
+    result.child_cpu_ms = 1000 * child.cpu_seconds;
+    if (!child.messages.empty()) {
+      MessageReader size(child.messages[0]);
+      result.binaries = size.get<int>();
+      result.continuous = size.get<int>();
+      result.constraints = size.get<int>();
+    }
+    if (child.messages.size() > 1) {
+      MessageReader cbc(child.messages[1]);
+      out.status = cbc.get<PlanStatus>();
+      out.bound = cbc.get<double>();
+      out.nodes = cbc.get<std::int64_t>();
+      out.path = cbc.get_all<ProductNode>();
+    }
+  }
   result.nodes_explored = out.nodes;
   result.bound = std::min(out.bound, coverage.trivial_bound());
   if (out.path.empty() && valid_plan(*request.dag, request.source, request.warm_start)) {

@@ -1,0 +1,217 @@
+// See child_process.h.
+#include "eisp/planning/planners/child_process.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <mutex>
+
+namespace eisp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A frame on the pipe: its kind, its payload's length, the payload.
+enum class Frame : std::uint32_t { data = 0, done = 1, error = 2 };
+struct FrameHeader {
+  Frame kind;
+  std::uint32_t unused = 0;
+  std::uint64_t length;
+};
+
+// In the child: writes all of `bytes`, or ends the child (the parent is gone or has given up).
+void write_all(int fd, const void* bytes, std::size_t n) {
+  const auto* p = static_cast<const char*>(bytes);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) ::_exit(3);
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+void write_frame(int fd, Frame kind, std::span<const std::byte> payload) {
+  const FrameHeader header{kind, 0, payload.size()};
+  write_all(fd, &header, sizeof header);
+  write_all(fd, payload.data(), payload.size());
+}
+
+std::span<const std::byte> text_bytes(const char* text) {
+  return {reinterpret_cast<const std::byte*>(text), std::strlen(text)};
+}
+
+// This process's CPU time, all threads.
+double cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The CPU time of a running process, from /proc/<pid>/stat (user + system, in clock ticks), or 0.
+double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The fields after the command name (which may hold spaces), from the 3rd: utime is the 14th.
+  const auto close = stat.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(close + 1));
+  std::string skip;
+  for (int field = 3; field < 14; ++field) fields >> skip;
+  double user = 0, system = 0;
+  if (!(fields >> user >> system)) return 0;
+  return (user + system) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// In the child: runs the work, then _exits (0 after the done frame, 1 after an error frame).
+[[noreturn]] void child_main(const std::function<void(const ChildPipe&)>& work, int fd, pid_t parent) {
+  // Killed with the thread that started it (it waits for the child or kills it), and alone with
+  // its pipe: no other descriptor of the parent's (files being written, other children's pipes).
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(2);
+  ::signal(SIGPIPE, SIG_DFL);
+  if (fd > 3) ::close_range(3, static_cast<unsigned>(fd) - 1, 0);
+  ::close_range(static_cast<unsigned>(fd) + 1, ~0U, 0);
+  try {
+    work(ChildPipe(fd));
+    const double cpu = cpu_seconds();  // the done frame carries the child's CPU time
+    write_frame(fd, Frame::done, {reinterpret_cast<const std::byte*>(&cpu), sizeof cpu});
+    ::_exit(0);
+  } catch (const std::exception& e) {
+    write_frame(fd, Frame::error, text_bytes(e.what()));
+  } catch (...) {
+    write_frame(fd, Frame::error, text_bytes("an exception that is not a std::exception"));
+  }
+  ::_exit(1);
+}
+
+// Children that have ended or been killed but whose exits are not yet seen: each call reaps those
+// that have become zombies, without waiting. Not a thread per child: a thread that ends while
+// another forks can leave the child a lock of the allocator's held (AddressSanitizer's is not
+// released in a child), and the child's first allocation then waits forever.
+std::mutex pending_mutex;
+std::vector<pid_t> pending;
+
+void reap(pid_t pid = -1) {
+  const std::lock_guard lock(pending_mutex);
+  if (pid > 0) pending.push_back(pid);
+  std::erase_if(pending, [](pid_t p) {
+    int status = 0;
+    pid_t r;
+    while ((r = ::waitpid(p, &status, WNOHANG)) < 0 && errno == EINTR) {
+    }
+    return r != 0;  // reaped, or not ours to reap (ECHILD: SIGCHLD ignored, or reaped elsewhere)
+  });
+}
+
+// How a child that ended early ended, in words.
+std::string exit_text(pid_t pid) {
+  int status = 0;
+  pid_t r;
+  while ((r = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  if (r < 0) return "an unknown end (" + std::string(std::strerror(errno)) + ")";
+  if (WIFSIGNALED(status))
+    return "signal " + std::to_string(WTERMSIG(status)) + " (" + ::strsignal(WTERMSIG(status)) + ")";
+  return "exit code " + std::to_string(WEXITSTATUS(status));
+}
+
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() { close(); }
+  int get() const { return fd_; }
+  void close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_;
+};
+
+}  // namespace
+
+void ChildPipe::send(std::span<const std::byte> message) const { write_frame(fd_, Frame::data, message); }
+
+ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Clock::time_point deadline) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("cannot make a pipe for a child process: " + std::string(std::strerror(errno)));
+  Fd read_end(fds[0]), write_end(fds[1]);
+  reap();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start a child process: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    read_end.close();
+    child_main(work, write_end.get(), parent);
+  }
+  write_end.close();
+
+  ChildResult result;
+  std::vector<std::byte> buffer;
+  std::size_t parsed = 0;
+  std::string error;
+  bool ended = false;  // the done or error frame arrived, or the pipe closed
+  bool closed = false;
+  while (!ended) {
+    const auto left = deadline - Clock::now();
+    if (left <= Clock::duration::zero()) break;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    const timespec wait{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+    pollfd p{read_end.get(), POLLIN, 0};
+    const int ready = ::ppoll(&p, 1, &wait, nullptr);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;  // the deadline (looked at again above)
+    std::byte chunk[1 << 16];
+    const ssize_t n = ::read(read_end.get(), chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      closed = ended = true;
+      break;
+    }
+    buffer.insert(buffer.end(), chunk, chunk + n);
+    // Every whole frame so far.
+    while (!ended && buffer.size() - parsed >= sizeof(FrameHeader)) {
+      FrameHeader header;
+      std::memcpy(&header, buffer.data() + parsed, sizeof header);
+      if (buffer.size() - parsed - sizeof header < header.length) break;
+      const auto* payload = buffer.data() + parsed + sizeof header;
+      if (header.kind == Frame::data)
+        result.messages.emplace_back(payload, payload + header.length);
+      else if (header.kind == Frame::done) {
+        result.finished = ended = true;
+        if (header.length == sizeof(double)) std::memcpy(&result.cpu_seconds, payload, sizeof(double));
+      }
+      else
+        error.assign(reinterpret_cast<const char*>(payload), header.length), ended = true;
+      parsed += sizeof header + header.length;
+    }
+  }
+  if (closed) throw std::runtime_error("a child process ended before it finished its work, by " + exit_text(pid));
+  if (!ended) {
+    result.cpu_seconds = cpu_seconds(pid);
+    ::kill(pid, SIGKILL);
+  }
+  reap(pid);
+  if (ended && !result.finished)
+    throw std::runtime_error(error.empty() ? "a child process's work failed" : error);
+  return result;
+}
+
+}  // namespace eisp
