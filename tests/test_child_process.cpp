@@ -2,10 +2,9 @@
 // order, a child still working at its deadline is killed there, a child's exception and a child's
 // death become errors of the caller, and the child holds none of the caller's descriptors.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <cerrno>
 #include <chrono>

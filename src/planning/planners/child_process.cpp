@@ -13,9 +13,9 @@
 #include <ctime>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <sstream>
 #include <string>
-#include <mutex>
 
 namespace eisp {
 
@@ -146,7 +146,9 @@ class Fd {
 
 }  // namespace
 
-void ChildPipe::send(std::span<const std::byte> message) const { write_frame(fd_, Frame::data, message); }
+void ChildPipe::send(std::span<const std::byte> message) const {
+  write_frame(fd_, Frame::data, message);
+}
 
 ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Clock::time_point deadline) {
   int fds[2];
@@ -197,8 +199,7 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
       else if (header.kind == Frame::done) {
         result.finished = ended = true;
         if (header.length == sizeof(double)) std::memcpy(&result.cpu_seconds, payload, sizeof(double));
-      }
-      else
+      } else
         error.assign(reinterpret_cast<const char*>(payload), header.length), ended = true;
       parsed += sizeof header + header.length;
     }
@@ -209,8 +210,7 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
     ::kill(pid, SIGKILL);
   }
   reap(pid);
-  if (ended && !result.finished)
-    throw std::runtime_error(error.empty() ? "a child process's work failed" : error);
+  if (ended && !result.finished) throw std::runtime_error(error.empty() ? "a child process's work failed" : error);
   return result;
 }
 
