@@ -1,6 +1,7 @@
 // The child process the MILP backend solves in (child_process.h): its messages arrive whole and in
 // order, a child still working at its deadline is killed there, a child's exception and a child's
-// death become errors of the caller, and the child holds none of the caller's descriptors.
+// death become errors of the caller, the child holds none of the caller's descriptors, and of
+// stdout it writes its own output, not the caller's buffered output.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -154,6 +155,25 @@ TEST(ChildProcess, TheChildHoldsNoneOfTheCallersDescriptorsButItsPipeAndTheStand
   MessageReader m(r.messages[0]);
   EXPECT_FALSE(m.get<bool>()) << "the caller's file is open in the child";
   EXPECT_TRUE(m.get<bool>()) << "stderr is closed in the child";
+}
+
+TEST(ChildProcess, ItWritesWhatItPrintedButNeverWhatTheCallerHadBuffered) {
+  std::fflush(stdout);
+  char path[] = "/tmp/eisp_child_stdout_XXXXXX";
+  const int file = ::mkstemp(path);
+  ASSERT_GE(file, 0);
+  const int saved = ::dup(1);
+  ::dup2(file, 1);
+  std::fputs("caller,", stdout);  // no newline: still in stdout's buffer (line or fully buffered)
+  run_in_child([](const ChildPipe&) { std::fputs("child,", stdout); }, in_seconds(60));
+  std::fflush(stdout);
+  ::dup2(saved, 1);
+  ::close(saved);
+  ::close(file);
+  std::ifstream in(path);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path);
+  EXPECT_EQ(written, "child,caller,");
 }
 
 TEST(ChildProcess, AMessageShorterThanWhatIsReadIsAnError) {

@@ -4,11 +4,13 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdio_ext.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -84,17 +86,24 @@ double cpu_seconds(pid_t pid) {
   ::signal(SIGPIPE, SIG_DFL);
   if (fd > 3) ::close_range(3, static_cast<unsigned>(fd) - 1, 0);
   ::close_range(static_cast<unsigned>(fd) + 1, ~0U, 0);
+  // What the parent had written to stdout and stderr but not yet flushed is the parent's to
+  // write: dropped here, while what the child writes is flushed before it exits.
+  ::__fpurge(stdout);
+  ::__fpurge(stderr);
+  int code = 1;
   try {
     work(ChildPipe(fd));
     const double cpu = cpu_seconds();  // the done frame carries the child's CPU time
     write_frame(fd, Frame::done, {reinterpret_cast<const std::byte*>(&cpu), sizeof cpu});
-    ::_exit(0);
+    code = 0;
   } catch (const std::exception& e) {
     write_frame(fd, Frame::error, text_bytes(e.what()));
   } catch (...) {
     write_frame(fd, Frame::error, text_bytes("an exception that is not a std::exception"));
   }
-  ::_exit(1);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::_exit(code);
 }
 
 // Children that have ended or been killed but whose exits are not yet seen: each call reaps those

@@ -38,10 +38,10 @@ struct ChildResult {
 // Runs work(pipe) in a forked child and returns what it sent by `deadline`, where a child still
 // running is killed (SIGKILL). The child's exit is reaped later, by a later call: the kernel frees
 // a large address space before the exit can be seen, and the caller need not wait for that. The child
-// closes every file descriptor but 0-2 and its pipe, and _exits (no atexit handlers, no stdio
-// flush of the parent's buffers). Throws std::runtime_error with the work's own message if it
-// threw, naming the signal or exit code if the child ended without finishing before the deadline,
-// and if no pipe or child could be made. work runs in a copy of the caller's memory (a fork of a
+// closes every file descriptor but 0-2 and its pipe, and _exits (no atexit handlers); of stdout
+// and stderr it writes what it printed itself, never what the caller had buffered. Throws std::runtime_error with the
+// work's own message if it threw, naming the signal or exit code if the child ended without finishing before the
+// deadline, and if no pipe or child could be made. work runs in a copy of the caller's memory (a fork of a
 // multithreaded process: only the calling thread goes on in the child), and must not wait for
 // other threads.
 ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work,
