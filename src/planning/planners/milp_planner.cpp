@@ -2,6 +2,7 @@
 // a unit flow source -> virtual sink t (a single path on a DAG), cell indicators y, assignments o.
 #include "eisp/planning/planners/milp_planner.h"
 
+#include <CbcEventHandler.hpp>
 #include <CbcHeuristic.hpp>
 #include <CbcHeuristicDiveCoefficient.hpp>
 #include <CbcHeuristicFPump.hpp>
@@ -14,7 +15,9 @@
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <functional>
 #include <optional>
+#include <span>
 
 #include "eisp/input_error.h"
 #include "eisp/planning/planners/child_process.h"
@@ -309,7 +312,48 @@ ColumnMatrix by_column(const Formulation& f) {
   return m;
 }
 
-CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layout& lay, Clock::time_point deadline) {
+// The child's messages: the model's size once built, CBC's progress, its outcome.
+enum class Sent : std::uint8_t { size, progress, outcome };
+
+// What a running solve has found so far: a plan (empty: none new) and an upper bound on J
+// (COIN_DBL_MAX: none yet), for a caller that may have to stop it before it returns.
+using Report = std::function<void(std::span<const ProductNode> path, double bound)>;
+
+// Reports CBC's incumbent whenever it improves, and its bound at most every 100 ms, from the
+// tree search's events.
+class ProgressHandler final : public CbcEventHandler {
+ public:
+  ProgressHandler(const ProductDag& dag, const Layout& lay, const Report& report)
+      : dag_(dag), lay_(lay), report_(report) {}
+  CbcEventHandler* clone() const override { return new ProgressHandler(*this); }
+  CbcAction event(CbcEvent which) override {
+    if (which != node && which != solution && which != heuristicSolution) return noAction;
+    const double incumbent = model_->getMinimizationObjValue();  // on -J; 1e50 without one
+    const bool better = incumbent < sent_incumbent_ && model_->bestSolution();
+    const auto now = Clock::now();
+    if (!better && now - sent_at_ < std::chrono::milliseconds(100)) return noAction;
+    // (The bound looks at every open node: not at every event.)
+    const double lower = model_->getBestPossibleObjValue();
+    const double bound = std::isfinite(lower) && std::abs(lower) < 1e40 ? -lower : COIN_DBL_MAX;
+    std::vector<ProductNode> path;
+    if (better) path = solution_path(dag_, lay_, model_->bestSolution());
+    if (!path.empty() || bound < sent_bound_) report_(path, bound);
+    if (!path.empty()) sent_incumbent_ = incumbent;
+    sent_bound_ = std::min(sent_bound_, bound);
+    sent_at_ = now;
+    return noAction;
+  }
+
+ private:
+  const ProductDag& dag_;
+  const Layout& lay_;
+  const Report& report_;
+  double sent_incumbent_ = 1e40, sent_bound_ = COIN_DBL_MAX;
+  Clock::time_point sent_at_{};
+};
+
+CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layout& lay, Clock::time_point deadline,
+                   const Report& report) {
   OsiClpSolverInterface solver;
   silence(solver);
   {
@@ -328,6 +372,7 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   // The warm start goes in after the root LP: as an incumbent it sets a cutoff, and an LP whose
   // optimum equals the warm start's value would then stop at that limit unproven.
   const bool lp_solved = solve_root_lp(model, seconds_left());
+  if (lp_solved) report({}, -model.solver()->getObjValue());
   if (!lp_solved || seconds_left() <= 0) {
     // No time for the tree: the LP optimum (if reached) still bounds J; the warm start is the plan.
     if (lp_solved) out.bound = -model.solver()->getObjValue();
@@ -337,6 +382,8 @@ CbcOutcome run_cbc(const PlanRequest& request, const Formulation& f, const Layou
   }
   // (CBC checks the warm start with an LP of its own: 4.7 s on a 100x100 world, so only for the tree.)
   if (warm) model.setBestSolution(warm->data(), f.cols(), COIN_DBL_MAX, true);
+  const ProgressHandler progress(*request.dag, lay, report);
+  model.passInEventHandler(&progress);
   model.setMaximumSeconds(seconds_left());
   model.branchAndBound();
   out.nodes = model.getNodeCount();
@@ -378,8 +425,8 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
   CbcOutcome out{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
   if (model_may_fit(request, deadline)) {
     // The model and CBC in a child process (docs/design.md 30), which sends the model's size once
-    // built and then CBC's outcome. CBC's own limits end a little late: the child has half the
-    // step's slack (5% of the limit) for that before it is killed.
+    // built, the root LP's bound and each better incumbent, and then CBC's outcome. CBC's own limits end a little late:
+    // the child has half the step's slack (5% of the limit) for that before it is killed.
     const auto kill_at = deadline + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(0.05 * request.time_limit_s));
     const ChildResult child = run_in_child(
@@ -387,10 +434,14 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
           Formulation f;
           const std::optional<Layout> lay = build_model(request, coverage, f, deadline);
           const int binaries = static_cast<int>(f.integer_cols.size());
-          pipe.send(MessageWriter().put(binaries).put(f.cols() - binaries).put(f.rows()).bytes());
+          pipe.send(MessageWriter().put(Sent::size).put(binaries).put(f.cols() - binaries).put(f.rows()).bytes());
           if (!lay) return;
-          const CbcOutcome o = run_cbc(request, f, *lay, deadline);
+          const Report report = [&](std::span<const ProductNode> path, double bound) {
+            pipe.send(MessageWriter().put(Sent::progress).put(bound).put_all(path).bytes());
+          };
+          const CbcOutcome o = run_cbc(request, f, *lay, deadline, report);
           pipe.send(MessageWriter()
+                        .put(Sent::outcome)
                         .put(o.status)
                         .put(o.bound)
                         .put(o.nodes)
@@ -399,18 +450,28 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
         },
         kill_at);
     result.child_cpu_ms = 1000 * child.cpu_seconds;
-    if (!child.messages.empty()) {
-      MessageReader size(child.messages[0]);
-      result.binaries = size.get<int>();
-      result.continuous = size.get<int>();
-      result.constraints = size.get<int>();
-    }
-    if (child.messages.size() > 1) {
-      MessageReader cbc(child.messages[1]);
-      out.status = cbc.get<PlanStatus>();
-      out.bound = cbc.get<double>();
-      out.nodes = cbc.get<std::int64_t>();
-      out.path = cbc.get_all<ProductNode>();
+    // A child killed before its outcome leaves its last incumbent and best bound, if any.
+    for (const auto& message : child.messages) {
+      MessageReader m(message);
+      switch (m.get<Sent>()) {
+        case Sent::size:
+          result.binaries = m.get<int>();
+          result.continuous = m.get<int>();
+          result.constraints = m.get<int>();
+          break;
+        case Sent::progress: {
+          out.bound = std::min(out.bound, m.get<double>());
+          auto path = m.get_all<ProductNode>();
+          if (valid_plan(*request.dag, request.source, path)) out.path = std::move(path);
+          break;
+        }
+        case Sent::outcome:
+          out.status = m.get<PlanStatus>();
+          out.bound = m.get<double>();
+          out.nodes = m.get<std::int64_t>();
+          out.path = m.get_all<ProductNode>();
+          break;
+      }
     }
   }
   result.nodes_explored = out.nodes;
