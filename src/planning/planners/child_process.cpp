@@ -153,27 +153,14 @@ class Fd {
   int fd_;
 };
 
-}  // namespace
+// The child's own end (an error of its work, or its death): it has exited, nothing to kill.
+struct ChildEnded : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
-void ChildPipe::send(std::span<const std::byte> message) const {
-  write_frame(fd_, Frame::data, message);
-}
-
-ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Clock::time_point deadline) {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0)
-    throw std::runtime_error("cannot make a pipe for a child process: " + std::string(std::strerror(errno)));
-  Fd read_end(fds[0]), write_end(fds[1]);
-  reap();
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("cannot start a child process: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    read_end.close();
-    child_main(work, write_end.get(), parent);
-  }
-  write_end.close();
-
+// The parent's side: the child's messages until its done or error frame, its death, or the
+// deadline (then it is killed).
+ChildResult wait_for_child(pid_t pid, int fd, Clock::time_point deadline) {
   ChildResult result;
   std::vector<std::byte> buffer;
   std::size_t parsed = 0;
@@ -185,12 +172,12 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
     if (left <= Clock::duration::zero()) break;
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
     const timespec wait{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
-    pollfd p{read_end.get(), POLLIN, 0};
+    pollfd p{fd, POLLIN, 0};
     const int ready = ::ppoll(&p, 1, &wait, nullptr);
     if (ready < 0 && errno == EINTR) continue;
     if (ready <= 0) continue;  // the deadline (looked at again above)
     std::byte chunk[1 << 16];
-    const ssize_t n = ::read(read_end.get(), chunk, sizeof chunk);
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       closed = ended = true;
@@ -213,14 +200,46 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
       parsed += sizeof header + header.length;
     }
   }
-  if (closed) throw std::runtime_error("a child process ended before it finished its work, by " + exit_text(pid));
+  if (closed) throw ChildEnded("a child process ended before it finished its work, by " + exit_text(pid));
   if (!ended) {
     result.cpu_seconds = cpu_seconds(pid);
     ::kill(pid, SIGKILL);
   }
   reap(pid);
-  if (ended && !result.finished) throw std::runtime_error(error.empty() ? "a child process's work failed" : error);
+  if (ended && !result.finished) throw ChildEnded(error.empty() ? "a child process's work failed" : error);
   return result;
+}
+
+}  // namespace
+
+void ChildPipe::send(std::span<const std::byte> message) const {
+  write_frame(fd_, Frame::data, message);
+}
+
+ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Clock::time_point deadline) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("cannot make a pipe for a child process: " + std::string(std::strerror(errno)));
+  Fd read_end(fds[0]), write_end(fds[1]);
+  reap();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start a child process: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    read_end.close();
+    child_main(work, write_end.get(), parent);
+  }
+  write_end.close();
+  try {
+    return wait_for_child(pid, read_end.get(), deadline);
+  } catch (const ChildEnded&) {
+    throw;
+  } catch (...) {
+    // (An error of the waiting itself, such as an allocation: the child does not run on.)
+    ::kill(pid, SIGKILL);
+    reap(pid);
+    throw;
+  }
 }
 
 }  // namespace eisp
