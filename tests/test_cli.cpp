@@ -154,7 +154,7 @@ TEST(Bench, QuickAgreesWithCbcAndReportsTheHostSteal) {
 }
 
 // bench --large --quick: the threads row (one and two threads prove the same plan), its host
-// steal, and the time-limit check's line with the slowest step it saw.
+// steal, and the time-limit checks' lines with the slowest steps they saw.
 TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
   const auto r = test::run_eisp("bench --large --quick --bnb-time-limit 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -171,6 +171,14 @@ TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
   const std::string slowest = between(r.out, "Time-limit check (200x200, 0.5 s): slowest step ", " ms");
   ASSERT_FALSE(slowest.empty()) << r.out;
   EXPECT_GT(std::stod(slowest), 0.0);
+  // The MILP's model of the 100x100 world is built, and CBC runs to the limit (its root LP alone
+  // takes longer) before its process is stopped: the step lasts its limit at least.
+  const auto milp = table_row(r.out, "| 100x100 E=350 6 targets seed 3 (first steps) | milp |");
+  ASSERT_EQ(milp.size(), 9u) << r.out;
+  EXPECT_EQ(milp[3], "1");  // steps
+  const std::string milp_slowest = between(r.out, "Time-limit check (100x100, milp, 2 s): slowest step ", " ms");
+  ASSERT_FALSE(milp_slowest.empty()) << r.out;
+  EXPECT_GE(std::stod(milp_slowest), 2000.0);
 }
 
 }  // namespace

@@ -576,6 +576,11 @@ void bench_large(const BenchArgs& args) {
   print_mission("200x200 E=800 6 targets (first steps)", "bnb, no window search, on the states of bnb", 0.5, hn);
   const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
   print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
+  // A world whose MILP is built in time and that CBC cannot solve within its limit: the step's
+  // child process is stopped there (docs/design.md 30).
+  const Scenario mid = generate_scenario({100, 100, 350, 6}, 3);
+  const StepStats mm = mission_steps(mid, "milp", 2, 0, args.quick ? 1 : 3);
+  print_mission("100x100 E=350 6 targets seed 3 (first steps)", "milp", 2, mm);
   if (!args.quick) {
     const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
     print_mission("24x24 E=96 6 targets", "bnb", 10, mission_steps(s24, "bnb", 10, 0, 0));
@@ -595,8 +600,10 @@ void bench_large(const BenchArgs& args) {
     print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001", 1, mission_steps(s32_gap, "bnb", 1, 0, 0));
   }
   const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
-  std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n\n", worst,
+  std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
+  std::printf("Time-limit check (100x100, milp, 2 s): slowest step %.1f ms against 1.1 x 2000 + 5 = 2205 ms: %s\n\n",
+              mm.max_ms, mm.max_ms <= 2205 ? "holds" : "EXCEEDED");
   print_whole_run_steal(host);
 }
 
