@@ -153,21 +153,21 @@ class Fd {
   int fd_;
 };
 
-// The child's own end (an error of its work, or its death): it has exited, nothing to kill.
-struct ChildEnded : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// What the parent read from the child's pipe.
+struct Received {
+  ChildResult result;
+  bool ended = false;   // the done or error frame arrived, or the pipe closed
+  bool closed = false;  // the pipe closed before either frame: the child died
+  std::string error;    // the error frame's text
 };
 
-// The parent's side: the child's messages until its done or error frame, its death, or the
-// deadline (then it is killed).
-ChildResult wait_for_child(pid_t pid, int fd, Clock::time_point deadline) {
-  ChildResult result;
+// The parent's side: reads the child's frames until its done or error frame, the pipe's end, or
+// the deadline. It does nothing to the child.
+Received read_frames(int fd, Clock::time_point deadline) {
+  Received in;
   std::vector<std::byte> buffer;
   std::size_t parsed = 0;
-  std::string error;
-  bool ended = false;  // the done or error frame arrived, or the pipe closed
-  bool closed = false;
-  while (!ended) {
+  while (!in.ended) {
     const auto left = deadline - Clock::now();
     if (left <= Clock::duration::zero()) break;
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
@@ -180,34 +180,27 @@ ChildResult wait_for_child(pid_t pid, int fd, Clock::time_point deadline) {
     const ssize_t n = ::read(fd, chunk, sizeof chunk);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      closed = ended = true;
+      in.closed = in.ended = true;
       break;
     }
     buffer.insert(buffer.end(), chunk, chunk + n);
     // Every whole frame so far.
-    while (!ended && buffer.size() - parsed >= sizeof(FrameHeader)) {
+    while (!in.ended && buffer.size() - parsed >= sizeof(FrameHeader)) {
       FrameHeader header;
       std::memcpy(&header, buffer.data() + parsed, sizeof header);
       if (buffer.size() - parsed - sizeof header < header.length) break;
       const auto* payload = buffer.data() + parsed + sizeof header;
       if (header.kind == Frame::data)
-        result.messages.emplace_back(payload, payload + header.length);
+        in.result.messages.emplace_back(payload, payload + header.length);
       else if (header.kind == Frame::done) {
-        result.finished = ended = true;
-        if (header.length == sizeof(double)) std::memcpy(&result.cpu_seconds, payload, sizeof(double));
+        in.result.finished = in.ended = true;
+        if (header.length == sizeof(double)) std::memcpy(&in.result.cpu_seconds, payload, sizeof(double));
       } else
-        error.assign(reinterpret_cast<const char*>(payload), header.length), ended = true;
+        in.error.assign(reinterpret_cast<const char*>(payload), header.length), in.ended = true;
       parsed += sizeof header + header.length;
     }
   }
-  if (closed) throw ChildEnded("a child process ended before it finished its work, by " + exit_text(pid));
-  if (!ended) {
-    result.cpu_seconds = cpu_seconds(pid);
-    ::kill(pid, SIGKILL);
-  }
-  reap(pid);
-  if (ended && !result.finished) throw ChildEnded(error.empty() ? "a child process's work failed" : error);
-  return result;
+  return in;
 }
 
 }  // namespace
@@ -230,16 +223,24 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
     child_main(work, write_end.get(), parent);
   }
   write_end.close();
+  Received in;
   try {
-    return wait_for_child(pid, read_end.get(), deadline);
-  } catch (const ChildEnded&) {
-    throw;
+    in = read_frames(read_end.get(), deadline);
   } catch (...) {
-    // (An error of the waiting itself, such as an allocation: the child does not run on.)
+    // (An error of the reading itself, such as an allocation: the child does not run on.)
     ::kill(pid, SIGKILL);
     reap(pid);
     throw;
   }
+  if (in.closed) throw std::runtime_error("a child process ended before it finished its work, by " + exit_text(pid));
+  if (!in.ended) {
+    in.result.cpu_seconds = cpu_seconds(pid);
+    ::kill(pid, SIGKILL);
+  }
+  reap(pid);
+  if (in.ended && !in.result.finished)
+    throw std::runtime_error(in.error.empty() ? "a child process's work failed" : in.error);
+  return std::move(in.result);
 }
 
 }  // namespace eisp
