@@ -3,6 +3,7 @@
 # backends), with evaluation and io on top. render/ is a library of its own.
 add_library(eisp
   rng.cpp
+  process_times.cpp
   model/grid.cpp
   model/refinement.cpp
   model/scenario.cpp

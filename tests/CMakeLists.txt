@@ -36,7 +36,7 @@ eisp_add_test(test_evaluation test_evaluation.cpp test_report_csv.cpp)
 eisp_add_test(test_milp test_milp.cpp)
 eisp_add_test(test_bnb test_bnb.cpp)
 eisp_add_test(test_worker_pool test_worker_pool.cpp)
-eisp_add_test(test_child_process test_child_process.cpp)
+eisp_add_test(test_child_process test_child_process.cpp test_process_times.cpp)
 eisp_add_test(test_horizon test_horizon.cpp)
 
 # Pictures, plots and the replay page.

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "eisp/planning/planners/child_process.h"
+#include "eisp/process_times.h"
 
 namespace eisp {
 namespace {
@@ -32,10 +33,8 @@ Clock::time_point in_seconds(double s) {
 bool ended(pid_t pid) {
   for (int i = 0; i < 1000; ++i) {
     if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
-    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto close = stat.rfind(')');
-    if (close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'Z') return true;
+    const auto stat = process_stat(pid);
+    if (stat && stat->state == 'Z') return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 #include "eisp/planning/energy_split.h"
 #include "eisp/planning/planner.h"
 #include "eisp/planning/planners/bnb_planner.h"
+#include "eisp/process_times.h"
 #include "eisp/world/mission.h"
 #include "test_support.h"
 
@@ -193,19 +193,6 @@ struct LimitCase {
 
 class TimeLimitHolds : public testing::TestWithParam<LimitCase> {};
 
-// The CPU time the VM's host has stolen from this machine so far, in ms (the steal column of
-// /proc/stat's first line, summed over the CPUs; 0 where there is none). A step's own clock
-// runs on while the host runs others, so that time is no part of what the planner spent.
-double stolen_ms() {
-  std::ifstream in("/proc/stat");
-  std::string cpu;
-  std::vector<double> ticks(8, 0.0);  // user nice system idle iowait irq softirq steal
-  if (!(in >> cpu) || cpu != "cpu") return 0;
-  for (double& t : ticks)
-    if (!(in >> t)) return 0;
-  return ticks[7] * 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
 TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   const Scenario scenario = generate_scenario({100, 100, 350, 6}, 3);
   auto planner = make_planner(GetParam().backend);
@@ -238,10 +225,12 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
     request.time_limit_s = limit;
     request.threads = GetParam().threads;
     request.horizon = GetParam().horizon;
-    const double stolen_before = stolen_ms();
+    // What the VM's host ran for others meanwhile (process_times.h): a step's own clock runs on
+    // while the host runs others, so that time is no part of what the planner spent.
+    const double stolen_before = host_times().stolen_ms;
     const PlanResult plan = planner->solve(request);
     // What the host took during the step (counted in whole ticks: one more for the rounding).
-    const double stolen = stolen_ms() - stolen_before;
+    const double stolen = host_times().stolen_ms - stolen_before;
     const double host = stolen > 0 ? stolen + tick_ms : 0;
     test::expect_valid_plan(request, plan);
     EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5 + host)

@@ -2,7 +2,6 @@
 // grids, a sweep of spare energy and a whole Mars mission.
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -21,6 +20,7 @@
 #include "eisp/io/atomic_file.h"
 #include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/planning/planners/bnb_runtime_instances.h"
+#include "eisp/process_times.h"
 #include "eisp/render/plots.h"
 
 namespace eisp::cli {
@@ -64,41 +64,6 @@ std::string cpu_name() {
   return "unknown CPU";
 }
 
-// Process CPU time in seconds (both backends solve on the calling thread).
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// The machine's CPU time so far, from the first line of /proc/stat (Linux; in clock ticks): what
-// its CPUs ran (user, nice, system, irq, softirq) and what the host ran for others while they
-// were waiting to run (steal: on a shared VM host). `known` is false elsewhere.
-struct HostTimes {
-  double ran = 0, stolen = 0;
-  bool known = false;
-};
-HostTimes host_times() {
-  std::ifstream in("/proc/stat");
-  std::string name;
-  double field[8];  // user nice system idle iowait irq softirq steal
-  HostTimes t;
-  if (!(in >> name) || name != "cpu") return t;
-  for (double& f : field)
-    if (!(in >> f)) return t;
-  t.ran = field[0] + field[1] + field[2] + field[5] + field[6];
-  t.stolen = field[7];
-  t.known = true;
-  return t;
-}
-// The share of the CPU time wanted since `before` that the host stole (none where /proc/stat is
-// not there). Speed-ups measured while it is high are the host's, not the code's.
-std::optional<double> stolen_since(const HostTimes& before) {
-  const HostTimes now = host_times();
-  const double wanted = (now.ran - before.ran) + (now.stolen - before.stolen);
-  if (!before.known || !now.known || !(wanted > 0)) return std::nullopt;
-  return (now.stolen - before.stolen) / wanted;
-}
 // As "12.3%", or "n/a".
 std::string percent(std::optional<double> share) {
   if (!share) return "n/a";
@@ -129,9 +94,9 @@ Row measure(const std::string& table, const RuntimeCase& c, bool with_cbc, const
   std::vector<double> times, cpu;
   PlanResult r;
   for (int k = 0; k < args.repeats; ++k) {
-    const double cpu0 = cpu_seconds();
+    const double cpu0 = process_cpu_seconds();
     r = bnb->solve(step->request(args.bnb_time_limit));
-    cpu.push_back(1000 * (cpu_seconds() - cpu0));
+    cpu.push_back(1000 * (process_cpu_seconds() - cpu0));
     times.push_back(r.solve_ms);
     if (!r.proven_optimal() || r.solve_ms > 5000) break;  // as for CBC: not repeated
   }
@@ -146,9 +111,9 @@ Row measure(const std::string& table, const RuntimeCase& c, bool with_cbc, const
   times.clear();
   cpu.clear();
   for (int k = 0; k < args.repeats; ++k) {
-    const double cpu0 = cpu_seconds();
+    const double cpu0 = process_cpu_seconds();
     const PlanResult m = milp->solve(step->request(args.cbc_time_limit));
-    cpu.push_back(cpu_seconds() - cpu0 + m.child_cpu_ms / 1000);  // CBC runs in a child process
+    cpu.push_back(process_cpu_seconds() - cpu0 + m.child_cpu_ms / 1000);  // CBC runs in a child process
     row.binaries = m.binaries;
     row.continuous = m.continuous;
     times.push_back(m.solve_ms / 1000);
@@ -376,7 +341,7 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
       BnbPlanner bnb;
       PlanRequest request = step->request(args.bnb_time_limit);
       request.threads = k + 1;
-      const double cpu0 = cpu_seconds();
+      const double cpu0 = process_cpu_seconds();
       const PlanResult result = bnb.solve(request);
       wall[k].push_back(result.solve_ms);
       spent += result.solve_ms;
@@ -385,7 +350,7 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
                (!result.proven_optimal() || result.path == r[k].path);
         continue;
       }
-      cpu[k] = 1000 * (cpu_seconds() - cpu0);
+      cpu[k] = 1000 * (process_cpu_seconds() - cpu0);
       longest[k] = bnb.critical_path_nodes();
       r[k] = result;
     }

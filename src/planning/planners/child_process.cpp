@@ -13,11 +13,10 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fstream>
-#include <iterator>
 #include <mutex>
-#include <sstream>
 #include <string>
+
+#include "eisp/process_times.h"
 
 namespace eisp {
 
@@ -55,28 +54,6 @@ std::span<const std::byte> text_bytes(const char* text) {
   return {reinterpret_cast<const std::byte*>(text), std::strlen(text)};
 }
 
-// This process's CPU time, all threads.
-double cpu_seconds() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// The CPU time of a running process, from /proc/<pid>/stat (user + system, in clock ticks), or 0.
-double cpu_seconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // The fields after the command name (which may hold spaces), from the 3rd: utime is the 14th.
-  const auto close = stat.rfind(')');
-  if (close == std::string::npos) return 0;
-  std::istringstream fields(stat.substr(close + 1));
-  std::string skip;
-  for (int field = 3; field < 14; ++field) fields >> skip;
-  double user = 0, system = 0;
-  if (!(fields >> user >> system)) return 0;
-  return (user + system) / static_cast<double>(::sysconf(_SC_CLK_TCK));
-}
-
 // In the child: runs the work, then _exits (0 after the done frame, 1 after an error frame).
 [[noreturn]] void child_main(const std::function<void(const ChildPipe&)>& work, int fd, pid_t parent) {
   // Killed with the thread that started it (it waits for the child or kills it), and alone with
@@ -93,7 +70,7 @@ double cpu_seconds(pid_t pid) {
   int code = 1;
   try {
     work(ChildPipe(fd));
-    const double cpu = cpu_seconds();  // the done frame carries the child's CPU time
+    const double cpu = process_cpu_seconds();  // the done frame carries the child's CPU time
     write_frame(fd, Frame::done, {reinterpret_cast<const std::byte*>(&cpu), sizeof cpu});
     code = 0;
   } catch (const std::exception& e) {
@@ -234,7 +211,7 @@ ChildResult run_in_child(const std::function<void(const ChildPipe&)>& work, Cloc
   }
   if (in.closed) throw std::runtime_error("a child process ended before it finished its work, by " + exit_text(pid));
   if (!in.ended) {
-    in.result.cpu_seconds = cpu_seconds(pid);
+    if (const auto stat = process_stat(pid)) in.result.cpu_seconds = stat->cpu_seconds;
     ::kill(pid, SIGKILL);
   }
   reap(pid);
