@@ -939,6 +939,70 @@ TEST(Bnb, WholeMissionsPlanTheSameForEveryThreadCount) {
   }
 }
 
+// The pick from the last pass's ties (Settings::pick_in_pass) takes the plan that the pick's own
+// search takes (the setting off): on random instances staged from the start, on two hard first
+// steps and on every step of a generated mission, each solved with 1, 2 and 4 threads. Not
+// vacuous: the hard first steps and some of the mission's are picked from the ties (the random
+// ones mostly by the pick's search: their bound meets the incumbent before any pass runs), and
+// the 6x6 first step with 16 spare moves, whose optimum covers every cell (more than kMaxTies
+// plans tie), by the search after an overflow.
+TEST(Bnb, ThePickFromThePassesTiesIsThePickSearchsPlan) {
+  const BnbPlanner::Settings staged{.warmup_nodes = 0, .warmup_per_edge = 0};
+  BnbPlanner::Settings staged_search = staged, search;
+  staged_search.pick_in_pass = search.pick_in_pass = false;
+  // Solves `request` with the pick searching (on one thread) into `expected`, and with the pick
+  // from the ties on 1, 2 and 4 threads: the same plan. Returns how many of those were picked
+  // from the ties, and how many by the search.
+  PlanResult expected;
+  const auto check = [&](const PlanRequest& request, const BnbPlanner::Settings& off, const BnbPlanner::Settings& on) {
+    BnbPlanner reference(off);
+    PlanRequest one = request;
+    one.threads = 1;
+    expected = reference.solve(one);
+    EXPECT_EQ(expected.status, PlanStatus::optimal);
+    std::pair<int, int> picks{0, 0};
+    for (int threads : {1, 2, 4}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      BnbPlanner bnb(on);
+      PlanRequest req = request;
+      req.threads = threads;
+      const PlanResult r = bnb.solve(req);
+      test::expect_valid_plan(req, r);
+      EXPECT_EQ(r.status, PlanStatus::optimal);
+      EXPECT_EQ(r.path, expected.path);
+      picks.first += bnb.last_pick() == BnbPlanner::Pick::from_ties;
+      picks.second += bnb.last_pick() == BnbPlanner::Pick::searched;
+    }
+    return picks;
+  };
+  std::mt19937 rng(43);
+  for (int i = 0; i < 30; ++i) {
+    SCOPED_TRACE("random instance " + std::to_string(i));
+    const Built b = build(rng, 5, 5, 8);
+    check(b.request(b.dag.source()), staged_search, staged);
+  }
+  for (const auto& [n, spare] : {std::pair{10, 20}, {10, 26}}) {
+    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
+    EXPECT_EQ(check(first_step(RuntimeCase::with_spare(n, spare))->request(120), search, {}).first, 3);
+  }
+  const Scenario scenario = generate_scenario({14, 14, 56, 5}, 3);
+  Mission mission(scenario);
+  int mission_from_ties = 0;
+  for (int step = 0;; ++step) {
+    SCOPED_TRACE("mission step " + std::to_string(step));
+    mission.arrive();
+    if (mission.at_goal()) break;
+    const auto rewards = mission.rewards();
+    PlanRequest request = mission.request(rewards);
+    request.time_limit_s = 600;
+    mission_from_ties += check(request, search, {}).first;
+    mission.advance(expected);
+  }
+  EXPECT_GE(mission_from_ties, 3);
+  // The overflow: the pick searches, and takes the same plan.
+  EXPECT_EQ(check(first_step(RuntimeCase::with_spare(6, 16))->request(120), search, {}), std::pair(0, 3));
+}
+
 TEST(Bnb, EqualsBruteForceWithEveryThreadCountInTheParallelPasses) {
   BruteForcePlanner brute;
   for (int threads : {2, 4}) {

@@ -436,11 +436,10 @@ void bench_settings(const BenchArgs& args) {
       "| world | setting | s per step | steps | proven | proven or within 0.1%% | total ms | slowest step ms | "
       "median gap |\n|---|---|---|---|---|---|---|---|---|\n");
   const Scenario s24 = generate_scenario({24, 24, 96, 6}, 1);
-  const std::pair<const char*, BnbPlanner::Settings> variants[] = {{"no early beams", {.early_beams = false}},
-                                                                   {"no widening beams", {.widening_beams = false}},
-                                                                   {"no window search", {.window_moves = 0}},
-                                                                   {"warm multipliers", {.warm_multipliers = true}},
-                                                                   {"credit memory 2", {.credit_memory = 2}}};
+  const std::pair<const char*, BnbPlanner::Settings> variants[] = {
+      {"no early beams", {.early_beams = false}}, {"no widening beams", {.widening_beams = false}},
+      {"no window search", {.window_moves = 0}},  {"warm multipliers", {.warm_multipliers = true}},
+      {"credit memory 2", {.credit_memory = 2}},  {"pick by search", {.pick_in_pass = false}}};
   BnbPlanner by_default;
   std::vector<std::unique_ptr<BnbPlanner>> planners;
   std::vector<Planner*> others;

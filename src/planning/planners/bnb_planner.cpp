@@ -170,6 +170,22 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   bool share_wanted = false;       // a thread is hungry: give at the next node
   std::int64_t flushed = 0;        // nodes already added to shared->nodes
   bool stop_at_first = false;      // stop at the first plan found (the deterministic pick)
+  // The pick done by the passes themselves (Settings::pick_in_pass, docs/design.md 31): with
+  // collect_ties a pass prunes only what cannot reach tie_floor(incumbent) (so it visits every
+  // plan the pick could take) and keeps in `ties` the plans above that floor it completes.
+  bool collect_ties = false;
+  struct Tie {
+    double J;
+    std::vector<ProductNode> plan;
+  };
+  std::vector<Tie> ties{};
+  bool ties_overflow = false;  // more than kMaxTies at once: the pick searches
+  // Main's, after a pass that collected: whether its ties (the threads' together) hold the pick's
+  // plan: the pass ended unstopped, none overflowed, and below (the pass's floor) no lower than
+  // the pick's.
+  bool ties_ready = false;
+  double ties_floor = kNegInf;
+  double root_J = 0;  // the coverage of the root (the source's cell)
   // In the pick on several threads: the first subtree known to hold a plan, and this search's;
   // a search of a later subtree is abandoned (whatever it finds comes after that plan).
   const std::atomic<std::size_t>* first_found = nullptr;
@@ -323,8 +339,30 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // then explores only what could beat max(best, floor).
   double floor = kNegInf;
   bool improves(double bound) const {
-    const double b = shared ? std::max(best, shared->best.load(std::memory_order_relaxed)) : best;
+    const double b = incumbent();
+    if (collect_ties) {
+      const double f = std::max(tie_floor(b), floor);
+      return bound > f + beyond(f);
+    }
     return bound > std::max(b, floor) + beyond(b);
+  }
+  double incumbent() const { return shared ? std::max(best, shared->best.load(std::memory_order_relaxed)) : best; }
+  // The floor of the pick after a proof that no plan beats `proven` (Search::pick): plans above
+  // it are ties of the optimum.
+  static double tie_floor(double proven) { return proven - kTieTolerance * std::max(1.0, std::abs(proven)); }
+  static constexpr std::size_t kMaxTies = 64;
+  // A plan `path` of coverage J completed in a pass that collects ties.
+  void note_tie(double J) {
+    const double f = std::max(tie_floor(incumbent()), floor);
+    if (!(J > f)) return;
+    std::erase_if(ties, [&](const Tie& tie) { return !(tie.J > f); });
+    if (ties.size() == kMaxTies) {  // (then the pick searches: the rest of the pass prunes as usual)
+      ties_overflow = true;
+      collect_ties = false;
+      ties.clear();
+      return;
+    }
+    ties.push_back({J, path});
   }
 
   void stop(PlanStatus why) {
@@ -569,6 +607,7 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     }
     const bool done = dag.is_goal(v);
     if (done && J > best) record(J);
+    if (done && collect_ties) note_tie(J);
     while (path.size() > depth) {
       undo(dag.cell(path.back()));
       path.pop_back();
@@ -628,19 +667,82 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // `first_plan` (ParallelPasses::first_plan) finds it from the floor set here, or returns false
   // when the limits stop it first: the proof's plan then stays. The running sums are counted
   // afresh first (the passes' apply/undo left rounding in them).
+  // When the last pass collected ties (ties_ready), the plan is the first of them in that order
+  // instead, with no search (pick_from_ties): the same plan.
   template <class FirstPlan>
   void pick(std::span<const double> rewards, FirstPlan&& first_plan) {
     recount(rewards);
     const double proven = best;
     std::vector<ProductNode> proof_plan = best_path;
-    best = floor = proven - kTieTolerance * std::max(1.0, std::abs(proven));
-    if (!first_plan()) {
+    best = floor = tie_floor(proven);
+    picked = true;
+    picked_from_ties = ties_ready && pick_from_ties();
+    if (!picked_from_ties && !first_plan()) {
       best = proven;
       best_path = std::move(proof_plan);
     }
+    ties_ready = false;
+    ties.clear();
     stopped = false;
     status = PlanStatus::optimal;
     floor = open_bound = kNegInf;
+  }
+  bool picked = false;            // a pick ran
+  bool picked_from_ties = false;  // its plan was one of the ties
+  // The pick's plan from the ties of the last pass (best and floor are the pick's, the root
+  // applied): of those it would take (above its floor, and reached by its search: rank_of), the
+  // first in its order. False, the incumbent unchanged, when none is, or when their floor was
+  // above the pick's (the pass may have pruned the plan: aspiration, gap tolerance).
+  bool pick_from_ties() {
+    if (ties_floor > floor) return false;
+    const Tie* first = nullptr;
+    std::vector<int> first_rank, rank;
+    for (const Tie& tie : ties) {
+      if (!(tie.J > best) || !rank_of(tie.plan, rank)) continue;
+      if (!first || rank < first_rank) {
+        first = &tie;
+        first_rank = rank;
+      }
+    }
+    if (!first) return false;
+    best = first->J;
+    best_path = first->plan;
+    return true;
+  }
+  // The pick's order of plans from the root (the root applied, path {root}): for each node of
+  // `plan` after the root, its place among its parent's children as the search lists them
+  // (children, the pick's best and floor), into `rank`; plans compare as their ranks do. False
+  // when the search would not reach the plan (a node of it is not listed, or a child before it
+  // or itself cannot improve). With a horizon, the moves after it are the completion: not ranked.
+  bool rank_of(std::span<const ProductNode> plan, std::vector<int>& rank) {
+    rank.clear();
+    if (plan.empty() || plan.front() != path.front()) return false;
+    const std::size_t depth = path.size();
+    int slot = kNoSlot;
+    double J = root_J;
+    bool reached = true;
+    for (std::size_t i = 1; i < plan.size() && !at_horizon(); ++i) {
+      Child child[4];
+      const int n = children(plan[i - 1], slot, J, child);
+      int k = 0;
+      while (k < n && child[k].node != plan[i] && improves(child[k].bound)) ++k;
+      if (k == n || child[k].node != plan[i] || !improves(child[k].bound)) {
+        reached = false;
+        break;
+      }
+      rank.push_back(k);
+      slot = child[k].slot;
+      J += child[k].gain;
+      apply(dag.cell(plan[i]));
+      enter_cell(dag.cell(plan[i]));
+      path.push_back(plan[i]);
+    }
+    while (path.size() > depth) {
+      leave_cell(dag.cell(path.back()));
+      undo(dag.cell(path.back()));
+      path.pop_back();
+    }
+    return reached;
   }
   // Undoes a stop (of a node budget below the request's): the next passes start afresh.
   void resume() {
@@ -901,6 +1003,12 @@ class ParallelPasses {
     return true;
   }
   void pass() {
+    for_each_search([&](Search& w) {
+      w.collect_ties = collect_ties;
+      w.ties.clear();
+      w.ties_overflow = false;
+    });
+    main_.ties_ready = false;
     split_items(false, kItemsPerThread);
     Shared shared;
     shared.best = main_.best;
@@ -921,7 +1029,12 @@ class ParallelPasses {
       // The subtrees in their order, then (on several threads) those the others give away.
       if (!others_.empty()) w.donations = &donations;
       for (std::size_t k; (k = next++) < items_.size();) search(items_[k]);
-      for (Item item; !others_.empty() && donations.take(item, shared.stop);) search(item);
+      for (Item item; !others_.empty() && donations.take(item, shared.stop);) {
+        // A given subtree comes before what this thread searched since its last: with ties
+        // collected, the table must hold only states that come before the ones it prunes.
+        if (collect_ties) w.s.seen.next_generation();
+        search(item);
+      }
       w.donations = nullptr;
       w.share_wanted = false;
       leave(w, shared);
@@ -937,7 +1050,10 @@ class ParallelPasses {
     // so a test of shared.best > main_.best would keep main's older plan).
     main_.best = shared.best.load();
     main_.best_path = std::move(shared.best_path);
+    if (collect_ties) gather_ties();
   }
+  // Whether its passes collect ties for the pick (Search::collect_ties).
+  bool collect_ties = false;
 
   // The window search (Search::refine) with each sweep split between the threads, each over a
   // part of the windows in order: the first window of all with a better plan is taken, the one
@@ -1175,6 +1291,22 @@ class ParallelPasses {
     w.shared = nullptr;
   }
 
+  // After a pass that collected ties: the threads' in main's, and whether they hold the pick's
+  // plan (Search::ties_ready). Every search stops collecting.
+  void gather_ties() {
+    bool overflow = false;
+    for_each_search([&](Search& w) {
+      overflow = overflow || w.ties_overflow;
+      w.collect_ties = false;
+    });
+    for (Search& w : others_) {
+      for (Search::Tie& tie : w.ties) main_.ties.push_back(std::move(tie));
+      w.ties.clear();
+    }
+    main_.ties_ready = !main_.stopped && !overflow;
+    main_.ties_floor = main_.floor;
+  }
+
   Search& main_;
   std::int64_t main_limit_;  // main's node limit (a run lowers it by the nodes before it, then restores it)
   ProductNode source_;
@@ -1298,6 +1430,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   search.recount(request.rewards);
   search.path.push_back(request.source);
   const double J0 = search.apply(dag.cell(request.source));
+  search.root_J = J0;
   search.enter_cell(dag.cell(request.source));
   // The root counts as an explored node (its bound is computed even when the dive proves it).
   if (++search.nodes > search.node_limit) search.stop(PlanStatus::node_limit);
@@ -1315,9 +1448,12 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   // On a large DAG the plain search runs on every thread too. Its plan is then picked as after
   // the second stage (the first within tolerance in the search's order), for every thread count.
   std::int64_t parallel_nodes = 0, longest_nodes = 0;
-  const auto run_passes = [&](Clock::time_point until, int threads) {
+  // With `collect`, the passes collect ties for the pick (Settings::pick_in_pass): not where they
+  // have a node budget of their own, within which their looser pruning would change what they find.
+  const auto run_passes = [&](Clock::time_point until, int threads, bool collect = false) {
     search.deadline = until;
     ParallelPasses parallel(search, workers_, threads, request.source, J0);
+    parallel.collect_ties = collect && settings_.pick_in_pass;
     search.passes(upper, [&] { parallel.pass(); });
     parallel_nodes += parallel.parallel;
     longest_nodes += parallel.longest;
@@ -1510,7 +1646,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (!held.empty()) search.offer_from_root(held);
     if (search.stopped) search.open_bound = upper;
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
-    run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads);
+    run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads, true);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
       // Widening beams until 5/8 of the limit, then the window search until 3/4.
       widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
@@ -1518,13 +1654,14 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();
-        run_passes(deadline, tables_.threads);
+        run_passes(deadline, tables_.threads, true);
       }
     }
     if (!search.stopped) pick();
   };
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) second_stage();
   critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
+  last_pick_ = !search.picked ? Pick::none : search.picked_from_ties ? Pick::from_ties : Pick::searched;
   search_best_ = search.best;
   search.undo(dag.cell(request.source));
 

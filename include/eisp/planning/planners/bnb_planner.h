@@ -76,6 +76,12 @@ class BnbPlanner final : public Planner {
     // the limit, and there is no Lagrangian stage), the window search gets this last share of the
     // limit, from the plain search's incumbent.
     double window_share = 0.25;
+    // A proven step's plan is the first within a tie tolerance of the optimum in the search's
+    // order, whatever the thread count (the pick). With this on, the passes before it keep the
+    // plans they complete near the incumbent, and prune nothing that could reach one: the pick
+    // then takes the first of those, with no search of its own, when they hold its plan
+    // (docs/design.md 31). Off: the pick always searches.
+    bool pick_in_pass = true;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -92,6 +98,10 @@ class BnbPlanner final : public Planner {
   // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
   // out of subtrees takes the unexplored children of a busy one's shallowest open node).
   std::int64_t shared_subtrees() const { return shared_subtrees_; }
+  // How the last solve's plan was picked: not (a step proven by the plain search on one thread,
+  // or not proven), by the pick's own search, or from its last pass's ties (Settings::pick_in_pass).
+  enum class Pick { none, searched, from_ties };
+  Pick last_pick() const { return last_pick_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
   static int threads_of(const PlanRequest& request);
   BnbPlanner() = default;
@@ -198,6 +208,7 @@ class BnbPlanner final : public Planner {
   std::int64_t critical_nodes_ = 0;
   std::int64_t beams_nodes_ = 0;
   std::int64_t shared_subtrees_ = 0;
+  Pick last_pick_ = Pick::none;
   double beams_best_ = -std::numeric_limits<double>::infinity();
   double search_best_ = -std::numeric_limits<double>::infinity();
 };
