@@ -940,7 +940,8 @@ TEST(Bnb, WholeMissionsPlanTheSameForEveryThreadCount) {
 }
 
 // The pick from the last pass's ties (Settings::pick_in_pass) takes the plan that the pick's own
-// search takes (the setting off): on random instances staged from the start, on two hard first
+// search takes (the setting off): on random instances staged from the start (also with a
+// horizon), on three hard first
 // steps and on every step of a generated mission, each solved with 1, 2 and 4 threads. Not
 // vacuous: the hard first steps and some of the mission's are picked from the ties (the random
 // ones mostly by the pick's search: their bound meets the incumbent before any pass runs), and
@@ -980,10 +981,21 @@ TEST(Bnb, ThePickFromThePassesTiesIsThePickSearchsPlan) {
     SCOPED_TRACE("random instance " + std::to_string(i));
     const Built b = build(rng, 5, 5, 8);
     check(b.request(b.dag.source()), staged_search, staged);
+    // With a horizon: a plan's moves after it are the completion, which ranks nothing.
+    PlanRequest horizon = b.request(b.dag.source());
+    horizon.horizon = 2 + i % 3;
+    check(horizon, staged_search, staged);
   }
   for (const auto& [n, spare] : {std::pair{10, 20}, {10, 26}}) {
     SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
     EXPECT_EQ(check(first_step(RuntimeCase::with_spare(n, spare))->request(120), search, {}).first, 3);
+  }
+  {
+    SCOPED_TRACE("10x10 spare 20, horizon 8");
+    const auto step = first_step(RuntimeCase::with_spare(10, 20));
+    PlanRequest request = step->request(120);
+    request.horizon = 8;
+    EXPECT_EQ(check(request, search, {}).first, 3);
   }
   const Scenario scenario = generate_scenario({14, 14, 56, 5}, 3);
   Mission mission(scenario);
