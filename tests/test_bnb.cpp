@@ -1013,6 +1013,15 @@ TEST(Bnb, ThePickFromThePassesTiesIsThePickSearchsPlan) {
   EXPECT_GE(mission_from_ties, 3);
   // The overflow: the pick searches, and takes the same plan.
   EXPECT_EQ(check(first_step(RuntimeCase::with_spare(6, 16))->request(120), search, {}), std::pair(0, 3));
+  // A step with no time to build its tables picks nothing (it does not report the last pick).
+  const auto step = first_step(RuntimeCase::with_spare(10, 20));
+  BnbPlanner bnb;
+  PlanRequest request = step->request(120);
+  bnb.solve(request);
+  EXPECT_EQ(bnb.last_pick(), BnbPlanner::Pick::from_ties);
+  request.time_limit_s = 1e-6;
+  EXPECT_EQ(bnb.solve(request).status, PlanStatus::fallback);
+  EXPECT_EQ(bnb.last_pick(), BnbPlanner::Pick::none);
 }
 
 TEST(Bnb, EqualsBruteForceWithEveryThreadCountInTheParallelPasses) {

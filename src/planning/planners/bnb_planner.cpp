@@ -1408,6 +1408,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   tables_.threads = threads_of(request);
   beams_best_ = search_best_ = kNegInf;
   beams_nodes_ = shared_subtrees_ = 0;
+  last_pick_ = Pick::none;
   const bool built = bnb_bound::build(request, tables_, deadline);
   if (!built) {
     PlanResult result = untimely_result(request, tables_.coverage);
