@@ -185,7 +185,6 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // the pick's.
   bool ties_ready = false;
   double ties_floor = kNegInf;
-  double root_J = 0;  // the coverage of the root (the source's cell)
   // In the pick on several threads: the first subtree known to hold a plan, and this search's;
   // a search of a later subtree is abandoned (whatever it finds comes after that plan).
   const std::atomic<std::size_t>* first_found = nullptr;
@@ -668,16 +667,16 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   // when the limits stop it first: the proof's plan then stays. The running sums are counted
   // afresh first (the passes' apply/undo left rounding in them).
   // When the last pass collected ties (ties_ready), the plan is the first of them in that order
-  // instead, with no search (pick_from_ties): the same plan.
+  // instead, with no search (pick_from_ties): the same plan. J0: the coverage of the root.
   template <class FirstPlan>
-  void pick(std::span<const double> rewards, FirstPlan&& first_plan) {
+  void pick(std::span<const double> rewards, double J0, FirstPlan&& first_plan) {
     recount(rewards);
     const double proven = best;
     std::vector<ProductNode> proof_plan = best_path;
     best = floor = tie_floor(proven);
-    picked = true;
-    picked_from_ties = ties_ready && pick_from_ties();
-    if (!picked_from_ties && !first_plan()) {
+    const bool from_ties = ties_ready && pick_from_ties(J0);
+    picked = from_ties ? BnbPlanner::Pick::from_ties : BnbPlanner::Pick::searched;
+    if (!from_ties && !first_plan()) {
       best = proven;
       best_path = std::move(proof_plan);
     }
@@ -687,18 +686,18 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     status = PlanStatus::optimal;
     floor = open_bound = kNegInf;
   }
-  bool picked = false;            // a pick ran
-  bool picked_from_ties = false;  // its plan was one of the ties
+  BnbPlanner::Pick picked = BnbPlanner::Pick::none;  // how the last pick took its plan
   // The pick's plan from the ties of the last pass (best and floor are the pick's, the root
-  // applied): of those it would take (above its floor, and reached by its search: rank_of), the
+  // applied): of those it would take (above its floor, and reached by its search: ranks), the
   // first in its order. False, the incumbent unchanged, when none is, or when their floor was
   // above the pick's (the pass may have pruned the plan: aspiration, gap tolerance).
-  bool pick_from_ties() {
+  bool pick_from_ties(double J0) {
     if (ties_floor > floor) return false;
     const Tie* first = nullptr;
     std::vector<int> first_rank, rank;
     for (const Tie& tie : ties) {
-      if (!(tie.J > best) || !rank_of(tie.plan, rank)) continue;
+      rank.clear();
+      if (!(tie.J > best) || tie.plan.front() != path.front() || !ranks(tie.plan, 1, kNoSlot, J0, rank)) continue;
       if (!first || rank < first_rank) {
         first = &tie;
         first_rank = rank;
@@ -709,39 +708,22 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     best_path = first->plan;
     return true;
   }
-  // The pick's order of plans from the root (the root applied, path {root}): for each node of
-  // `plan` after the root, its place among its parent's children as the search lists them
-  // (children, the pick's best and floor), into `rank`; plans compare as their ranks do. False
-  // when the search would not reach the plan (a node of it is not listed, or a child before it
-  // or itself cannot improve). With a horizon, the moves after it are the completion: not ranked.
-  bool rank_of(std::span<const ProductNode> plan, std::vector<int>& rank) {
-    rank.clear();
-    if (plan.empty() || plan.front() != path.front()) return false;
-    const std::size_t depth = path.size();
-    int slot = kNoSlot;
-    double J = root_J;
-    bool reached = true;
-    for (std::size_t i = 1; i < plan.size() && !at_horizon(); ++i) {
-      Child child[4];
-      const int n = children(plan[i - 1], slot, J, child);
-      int k = 0;
-      while (k < n && child[k].node != plan[i] && improves(child[k].bound)) ++k;
-      if (k == n || child[k].node != plan[i] || !improves(child[k].bound)) {
-        reached = false;
-        break;
-      }
-      rank.push_back(k);
-      slot = child[k].slot;
-      J += child[k].gain;
-      apply(dag.cell(plan[i]));
-      enter_cell(dag.cell(plan[i]));
-      path.push_back(plan[i]);
-    }
-    while (path.size() > depth) {
-      leave_cell(dag.cell(path.back()));
-      undo(dag.cell(path.back()));
-      path.pop_back();
-    }
+  // The pick's order of plans from the root: for each node of `plan` from its i-th on (path is
+  // plan's first i nodes, applied; the last in `slot`, J their coverage), its place among its
+  // parent's children as the search lists them (children, the pick's best and floor), appended
+  // to `rank`; plans compare as their ranks do. False when the search would not reach the plan (a
+  // node of it is not listed, or a child before it or itself cannot improve). With a horizon,
+  // the moves after it are the completion: not ranked.
+  bool ranks(std::span<const ProductNode> plan, std::size_t i, int slot, double J, std::vector<int>& rank) {
+    if (i == plan.size() || at_horizon()) return true;
+    Child child[4];
+    const int n = children(plan[i - 1], slot, J, child);
+    int k = 0;
+    while (k < n && child[k].node != plan[i] && improves(child[k].bound)) ++k;
+    if (k == n || child[k].node != plan[i] || !improves(child[k].bound)) return false;
+    rank.push_back(k);
+    bool reached = false;
+    descend(child[k], [&] { reached = ranks(plan, i + 1, child[k].slot, J + child[k].gain, rank); });
     return reached;
   }
   // Undoes a stop (of a node budget below the request's): the next passes start afresh.
@@ -1431,7 +1413,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   search.recount(request.rewards);
   search.path.push_back(request.source);
   const double J0 = search.apply(dag.cell(request.source));
-  search.root_J = J0;
   search.enter_cell(dag.cell(request.source));
   // The root counts as an explored node (its bound is computed even when the dive proves it).
   if (++search.nodes > search.node_limit) search.stop(PlanStatus::node_limit);
@@ -1461,7 +1442,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     shared_subtrees_ += parallel.shared_subtrees;
   };
   const auto pick = [&] {
-    search.pick(request.rewards, [&] {
+    search.pick(request.rewards, J0, [&] {
       ParallelPasses parallel(search, workers_, tables_.threads, request.source, J0);
       const bool found = parallel.first_plan();
       parallel_nodes += parallel.parallel;
@@ -1662,7 +1643,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   };
   if (search.stopped && search.status == PlanStatus::node_limit && search.nodes <= request.node_limit) second_stage();
   critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
-  last_pick_ = !search.picked ? Pick::none : search.picked_from_ties ? Pick::from_ties : Pick::searched;
+  last_pick_ = search.picked;
   search_best_ = search.best;
   search.undo(dag.cell(request.source));
 
