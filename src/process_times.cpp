@@ -11,13 +11,9 @@
 
 namespace eisp {
 
-namespace {
-
-double tick_ms() {
+double clock_tick_ms() {
   return 1000.0 / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
-
-}  // namespace
 
 double process_cpu_seconds() {
   timespec ts{};
@@ -39,7 +35,7 @@ std::optional<ProcessStat> process_stat(pid_t pid) {
   for (int field = 4; field < 14; ++field) fields >> skip;
   double user = 0, system = 0;
   if (!(fields >> user >> system)) return std::nullopt;
-  out.cpu_seconds = (user + system) * tick_ms() / 1000;
+  out.cpu_seconds = (user + system) * clock_tick_ms() / 1000;
   return out;
 }
 
@@ -51,8 +47,8 @@ HostTimes host_times() {
   if (!(in >> name) || name != "cpu") return t;
   for (double& f : field)
     if (!(in >> f)) return t;
-  t.ran_ms = (field[0] + field[1] + field[2] + field[5] + field[6]) * tick_ms();
-  t.stolen_ms = field[7] * tick_ms();
+  t.ran_ms = (field[0] + field[1] + field[2] + field[5] + field[6]) * clock_tick_ms();
+  t.stolen_ms = field[7] * clock_tick_ms();
   t.known = true;
   return t;
 }

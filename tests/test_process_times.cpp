@@ -45,7 +45,7 @@ TEST(ProcessTimes, TheProcessClockAndProcStatAgree) {
   spin_for(0.2);
   const auto after = process_stat(::getpid());
   ASSERT_TRUE(after.has_value());
-  const double tick = 1.0 / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  const double tick = clock_tick_ms() / 1000;
   const double by_clock = process_cpu_seconds() - clock_before, by_stat = after->cpu_seconds - before->cpu_seconds;
   EXPECT_GE(by_clock, 0.2);
   // /proc counts whole ticks: two of rounding at most (one at each end), and its sampling drifts
@@ -92,7 +92,7 @@ TEST(ProcessTimes, TheMachinesCountersGrowWithThisProcesssCpuTime) {
   ASSERT_TRUE(after.known);
   // What this process ran is in what the machine ran (whole ticks of each CPU: one per CPU of
   // rounding at most).
-  const double tick_ms = 1000.0 / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  const double tick_ms = clock_tick_ms();
   const auto cpus = static_cast<double>(std::thread::hardware_concurrency());
   EXPECT_GE(after.ran_ms - before.ran_ms, 200 - cpus * tick_ms);
   EXPECT_GE(after.stolen_ms, before.stolen_ms);

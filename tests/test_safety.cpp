@@ -2,7 +2,6 @@
 // limit on a large world, still returns a valid plan to the goal with a proven bound and says it
 // stopped, and a whole mission under such limits reaches the goal without running out of energy.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -199,7 +198,7 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   const auto to_goal = scenario.grid.least_energy_to(scenario.goal);
   Mission mission(scenario);
   int steps = 0, checked = 0;
-  const double tick_ms = 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+  const double tick_ms = clock_tick_ms();
   // The last step has a long limit, within which bnb builds its tables whatever the host takes,
   // and milp builds its model and then has CBC stopped (it loads the model and sets up its
   // heuristics for longer than that on this world, without looking at the clock).

@@ -8,6 +8,9 @@
 
 namespace eisp {
 
+// The clock tick /proc counts CPU time in, in milliseconds (10 on most Linux systems).
+double clock_tick_ms();
+
 // This process's CPU time so far, all threads, in seconds.
 double process_cpu_seconds();
 
