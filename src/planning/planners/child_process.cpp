@@ -67,19 +67,26 @@ std::span<const std::byte> text_bytes(const char* text) {
   // write: dropped here, while what the child writes is flushed before it exits.
   ::__fpurge(stdout);
   ::__fpurge(stderr);
+  // What it printed is flushed before its last frame: the caller, which returns on that frame
+  // (and reaps the child later), finds the child's output written before its own.
+  const auto flush = [] {
+    std::fflush(stdout);
+    std::fflush(stderr);
+  };
   int code = 1;
   try {
     work(ChildPipe(fd));
+    flush();
     const double cpu = process_cpu_seconds();  // the done frame carries the child's CPU time
     write_frame(fd, Frame::done, {reinterpret_cast<const std::byte*>(&cpu), sizeof cpu});
     code = 0;
   } catch (const std::exception& e) {
+    flush();
     write_frame(fd, Frame::error, text_bytes(e.what()));
   } catch (...) {
+    flush();
     write_frame(fd, Frame::error, text_bytes("an exception that is not a std::exception"));
   }
-  std::fflush(stdout);
-  std::fflush(stderr);
   ::_exit(code);
 }
 
