@@ -29,6 +29,11 @@ Clock::time_point in_seconds(double s) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
+// Seconds since `start`.
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 // True once process `pid` has ended (gone, or a zombie not yet reaped), looked at for up to 10 s.
 bool ended(pid_t pid) {
   for (int i = 0; i < 1000; ++i) {
@@ -85,7 +90,7 @@ TEST(ChildProcess, AChildStillWorkingAtItsDeadlineIsKilledThereWithWhatItSentSoF
         pipe.send(MessageWriter().put(0).bytes());
       },
       in_seconds(0.3));
-  const double waited = std::chrono::duration<double>(Clock::now() - start).count();
+  const double waited = since(start);
   EXPECT_FALSE(r.finished);
   ASSERT_EQ(r.messages.size(), 1u);
   // Returned at its deadline, not after the child's sleep (a property, with a margin of 100x).
@@ -107,16 +112,23 @@ void spin(double seconds) {
 }
 
 TEST(ChildProcess, ItsCpuTimeIsReportedWhetherItFinishedOrWasKilled) {
-  const auto start = Clock::now();
+  // A one-thread child uses no more CPU than the wall time around the call (whole clock ticks:
+  // one more at most for user and for system time), and some of it (a host may steal the rest).
+  constexpr double kTicks = 0.02;
+  auto start = Clock::now();
   const ChildResult done = run_in_child([](const ChildPipe&) { spin(0.2); }, in_seconds(60));
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double done_wall = since(start);
   ASSERT_TRUE(done.finished);
-  // No more than the wall time (one thread), and some of it (a host may steal the rest).
-  EXPECT_LE(done.cpu_seconds, wall);
+  EXPECT_LE(done.cpu_seconds, done_wall + kTicks);
   EXPECT_GE(done.cpu_seconds, 0.02);
+  // Killed at its deadline: the child spins on until the caller wakes to kill it, which on a busy
+  // machine can be a while after the deadline, so the bound is the wall time, not the deadline.
+  start = Clock::now();
   const ChildResult killed = run_in_child([](const ChildPipe&) { spin(60); }, in_seconds(0.5));
+  const double killed_wall = since(start);
   ASSERT_FALSE(killed.finished);
-  EXPECT_LE(killed.cpu_seconds, 0.5 + 0.02);  // whole clock ticks: one more at most
+  EXPECT_LE(killed.cpu_seconds, killed_wall + kTicks);
+  EXPECT_LT(killed_wall, 30.0);  // it was killed, not left to spin its 60 s
   EXPECT_GE(killed.cpu_seconds, 0.05);
 }
 

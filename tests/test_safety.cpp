@@ -17,7 +17,6 @@
 #include "eisp/planning/energy_split.h"
 #include "eisp/planning/planner.h"
 #include "eisp/planning/planners/bnb_planner.h"
-#include "eisp/process_times.h"
 #include "eisp/world/mission.h"
 #include "test_support.h"
 
@@ -198,7 +197,6 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
   const auto to_goal = scenario.grid.least_energy_to(scenario.goal);
   Mission mission(scenario);
   int steps = 0, checked = 0;
-  const double tick_ms = clock_tick_ms();
   // The last step has a long limit, within which bnb builds its tables whatever the host takes,
   // and milp builds its model and then has CBC stopped (it loads the model and sets up its
   // heuristics for longer than that on this world, without looking at the clock).
@@ -224,13 +222,9 @@ TEST_P(TimeLimitHolds, EveryStepEndsWithinTheSlackAndMovesSafely) {
     request.time_limit_s = limit;
     request.threads = GetParam().threads;
     request.horizon = GetParam().horizon;
-    // What the VM's host ran for others meanwhile (process_times.h): a step's own clock runs on
-    // while the host runs others, so that time is no part of what the planner spent.
-    const double stolen_before = host_times().stolen_ms;
+    const test::HostSteal steal;
     const PlanResult plan = planner->solve(request);
-    // What the host took during the step (counted in whole ticks: one more for the rounding).
-    const double stolen = host_times().stolen_ms - stolen_before;
-    const double host = stolen > 0 ? stolen + tick_ms : 0;
+    const double host = steal.ms();
     test::expect_valid_plan(request, plan);
     EXPECT_LE(plan.solve_ms, 1.1 * 1000 * limit + 5 + host)
         << to_string(plan.status) << ", host took " << host << " ms";

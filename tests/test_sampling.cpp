@@ -401,7 +401,8 @@ Scenario generated(std::uint64_t seed, const std::string& policy, const std::str
 }
 
 // time_per_step_s bounds every step's decision (with 10% and 5 ms of slack for the work after
-// the clock is last read), and the limit did cut the work short.
+// the clock is last read, and what the VM's host took meanwhile), and the limit did cut the work
+// short.
 template <class P, class AtLimit>
 void expect_time_per_step_held(const Scenario& s, AtLimit at_limit) {
   const Environment env = Environment::realise(s);
@@ -409,8 +410,10 @@ void expect_time_per_step_held(const Scenario& s, AtLimit at_limit) {
   const double limit_ms = 1000 * s.planner.time_per_step_s;
   int cut = 0, steps = 0;
   while (!mission.at_goal()) {
+    const test::HostSteal steal;
     const StepRecord step = take_step(mission, false);
-    EXPECT_LE(step.decide_ms, 1.1 * limit_ms + 5) << "t = " << step.t;
+    const double host = steal.ms();
+    EXPECT_LE(step.decide_ms, 1.1 * limit_ms + 5 + host) << "t = " << step.t << ", host took " << host << " ms";
     cut += at_limit(dynamic_cast<const P&>(mission.policy()));
     ++steps;
   }

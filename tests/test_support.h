@@ -17,6 +17,7 @@
 #include "eisp/model/scenario.h"
 #include "eisp/planning/planner.h"
 #include "eisp/planning/product_dag.h"
+#include "eisp/process_times.h"
 
 namespace eisp::test {
 
@@ -143,5 +144,20 @@ inline BuiltInstance random_built(std::mt19937& rng, int rows, int cols, int max
   b.dag = ProductDag::build(b.t.grid, b.t.start, b.t.goal, b.t.energy);
   return b;
 }
+
+// What the VM's host ran for others since it was made (process_times.h), in ms, counted in whole
+// ticks (one more for the rounding): a step's wall clock runs on while the host runs others, so
+// that time is no part of what a planner or policy spent. 0 when the host took nothing.
+class HostSteal {
+ public:
+  HostSteal() : before_(host_times().stolen_ms) {}
+  double ms() const {
+    const double stolen = host_times().stolen_ms - before_;
+    return stolen > 0 ? stolen + clock_tick_ms() : 0;
+  }
+
+ private:
+  double before_;
+};
 
 }  // namespace eisp::test
