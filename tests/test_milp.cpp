@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "eisp/planning/coverage.h"
 #include "eisp/planning/planners/bnb_planner.h"
 #include "eisp/planning/planners/brute_force_planner.h"
 #include "eisp/planning/planners/milp_planner.h"
@@ -234,6 +235,93 @@ TEST(Milp, ParallelSolvesAreIndependent) {
   EXPECT_NEAR(pb.objective, rb.objective, 1e-6);
   EXPECT_EQ(pa.status, PlanStatus::optimal);
   EXPECT_EQ(pb.status, PlanStatus::optimal);
+}
+
+// A 2x2 world, start 0 and goal 3 with 2 moves to spare, rewards only where the robot stands
+// (D = 0): J of 0-1-3 is 5, of 0-2-3 1, of 0-1-0-2-3 6 (the trivial bound).
+Instance square() {
+  Instance in;
+  in.grid = Grid(2, 2);
+  in.dag = ProductDag::build(in.grid, 0, 3, 4);
+  in.rewards = {0, 5, 1, 0};
+  in.D = 0;
+  return in;
+}
+
+// The product nodes of the walk through `cells` from the source.
+std::vector<ProductNode> walk(const ProductDag& dag, std::initializer_list<CellId> cells) {
+  std::vector<ProductNode> path{dag.source()};
+  for (auto c = cells.begin() + 1; c != cells.end(); ++c) {
+    ProductNode next = kNoNode;
+    for (ProductNode w : dag.successors(path.back()))
+      if (dag.cell(w) == *c) next = w;
+    EXPECT_NE(next, kNoNode) << "no move into cell " << *c;
+    path.push_back(next);
+  }
+  return path;
+}
+
+// What a step makes of its child's messages (docs/design.md 30), for a child killed before its
+// outcome and one that finished: CBC does not overrun its limit on demand, so the messages are
+// made here as the child makes them.
+TEST(MilpChild, AKilledChildLeavesItsLastValidPlanAndItsLeastBound) {
+  const Instance in = square();
+  const PlanRequest request = in.request(in.dag.source());
+  const Coverage coverage(in.grid, in.rewards, in.D, in.lambda);
+  ASSERT_NEAR(coverage.trivial_bound(), 6.0, 1e-12);
+  const auto low = walk(in.dag, {0, 2, 3}), mid = walk(in.dag, {0, 1, 3});
+  const std::vector<ProductNode> not_a_plan{in.dag.source(), in.dag.source()};
+  ChildResult killed;
+  killed.messages = {milp_child::size_message(7, 11, 13), milp_child::progress_message(5.9, low),
+                     milp_child::progress_message(5.5, mid), milp_child::progress_message(5.2, not_a_plan),
+                     milp_child::progress_message(5.4, {})};
+  const PlanResult r = milp_child::result_of(request, coverage, killed);
+  EXPECT_EQ(r.path, mid);  // the last plan sent that is a plan of the DAG
+  EXPECT_EQ(r.status, PlanStatus::time_limit);
+  EXPECT_NEAR(r.objective, 5.0, 1e-12);
+  EXPECT_NEAR(r.bound, 5.2, 1e-12);  // the least bound sent (each is CBC's, whatever its plan)
+  EXPECT_EQ(r.binaries, 7);
+  EXPECT_EQ(r.continuous, 11);
+  EXPECT_EQ(r.constraints, 13);
+  EXPECT_EQ(r.nodes_explored, 0);
+  // No bound below the trivial one is lost, and none above it is kept.
+  killed.messages = {milp_child::progress_message(9.0, low)};
+  EXPECT_NEAR(milp_child::result_of(request, coverage, killed).bound, 6.0, 1e-12);
+}
+
+TEST(MilpChild, AFinishedChildsOutcomeIsTheResult) {
+  const Instance in = square();
+  const PlanRequest request = in.request(in.dag.source());
+  const Coverage coverage(in.grid, in.rewards, in.D, in.lambda);
+  const auto best = walk(in.dag, {0, 1, 0, 2, 3});
+  ChildResult done;
+  done.finished = true;
+  done.messages = {milp_child::size_message(1, 2, 3), milp_child::progress_message(6.0, walk(in.dag, {0, 1, 3})),
+                   milp_child::outcome_message(PlanStatus::optimal, 6.0, 12, best)};
+  const PlanResult r = milp_child::result_of(request, coverage, done);
+  EXPECT_EQ(r.path, best);
+  EXPECT_EQ(r.status, PlanStatus::optimal);
+  EXPECT_NEAR(r.objective, 6.0, 1e-12);
+  EXPECT_NEAR(r.bound, 6.0, 1e-12);
+  EXPECT_EQ(r.nodes_explored, 12);
+}
+
+TEST(MilpChild, WithoutAPlanTheWarmStartOrALeastEnergyPath) {
+  const Instance in = square();
+  PlanRequest request = in.request(in.dag.source());
+  const Coverage coverage(in.grid, in.rewards, in.D, in.lambda);
+  ChildResult killed;  // killed before it sent anything, or no child (no time for the model)
+  PlanResult r = milp_child::result_of(request, coverage, killed);
+  EXPECT_EQ(r.status, PlanStatus::fallback);
+  EXPECT_EQ(r.path, least_energy_path(in.dag, in.dag.source()));
+  EXPECT_NEAR(r.bound, 6.0, 1e-12);
+  const auto warm = walk(in.dag, {0, 1, 0, 2, 3});
+  request.warm_start = warm;
+  killed.messages = {milp_child::progress_message(6.0, {})};
+  r = milp_child::result_of(request, coverage, killed);
+  EXPECT_EQ(r.status, PlanStatus::time_limit);
+  EXPECT_EQ(r.path, warm);
+  EXPECT_NEAR(r.objective, 6.0, 1e-12);
 }
 
 }  // namespace

@@ -413,8 +413,8 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
   if (request.horizon > 0) throw horizon_refused(name());
   checked_gap_tolerance(request);
   const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
-  PlanResult result;
   if (request.dag->is_goal(request.source)) {
+    PlanResult result;
     result.path = {request.source};
     finish_result(request, coverage, result);
     result.solve_ms = ms_since(start);
@@ -422,56 +422,80 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
   }
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
-  CbcOutcome out{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
+  ChildResult child;  // none when the model cannot be built in time
   if (model_may_fit(request, deadline)) {
     // The model and CBC in a child process (docs/design.md 30), which sends the model's size once
     // built, the root LP's bound and each better incumbent, and then CBC's outcome. CBC's own limits end a little late:
     // the child has half the step's slack (5% of the limit) for that before it is killed.
     const auto kill_at = deadline + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(0.05 * request.time_limit_s));
-    const ChildResult child = run_in_child(
+    child = run_in_child(
         [&](const ChildPipe& pipe) {
           Formulation f;
           const std::optional<Layout> lay = build_model(request, coverage, f, deadline);
           const int binaries = static_cast<int>(f.integer_cols.size());
-          pipe.send(MessageWriter().put(Sent::size).put(binaries).put(f.cols() - binaries).put(f.rows()).bytes());
+          pipe.send(milp_child::size_message(binaries, f.cols() - binaries, f.rows()));
           if (!lay) return;
           const Report report = [&](std::span<const ProductNode> path, double bound) {
-            pipe.send(MessageWriter().put(Sent::progress).put(bound).put_all(path).bytes());
+            pipe.send(milp_child::progress_message(bound, path));
           };
           const CbcOutcome o = run_cbc(request, f, *lay, deadline, report);
-          pipe.send(MessageWriter()
-                        .put(Sent::outcome)
-                        .put(o.status)
-                        .put(o.bound)
-                        .put(o.nodes)
-                        .put_all(std::span<const ProductNode>(o.path))
-                        .bytes());
+          pipe.send(milp_child::outcome_message(o.status, o.bound, o.nodes, o.path));
         },
         kill_at);
-    result.child_cpu_ms = 1000 * child.cpu_seconds;
-    // A child killed before its outcome leaves its last incumbent and best bound, if any.
-    for (const auto& message : child.messages) {
-      MessageReader m(message);
-      switch (m.get<Sent>()) {
-        case Sent::size:
-          result.binaries = m.get<int>();
-          result.continuous = m.get<int>();
-          result.constraints = m.get<int>();
-          break;
-        case Sent::progress: {
-          out.bound = std::min(out.bound, m.get<double>());
-          auto path = m.get_all<ProductNode>();
-          if (valid_plan(*request.dag, request.source, path)) out.path = std::move(path);
-          break;
-        }
-        case Sent::outcome:
-          out.status = m.get<PlanStatus>();
-          out.bound = m.get<double>();
-          out.nodes = m.get<std::int64_t>();
-          out.path = m.get_all<ProductNode>();
-          break;
+  }
+  PlanResult result = milp_child::result_of(request, coverage, child);
+  result.child_cpu_ms = 1000 * child.cpu_seconds;
+  result.solve_ms = ms_since(start);
+  return result;
+}
+
+namespace milp_child {
+
+namespace {
+std::vector<std::byte> bytes_of(const MessageWriter& message) {
+  const auto bytes = message.bytes();
+  return {bytes.begin(), bytes.end()};
+}
+}  // namespace
+
+std::vector<std::byte> size_message(int binaries, int continuous, int constraints) {
+  return bytes_of(MessageWriter().put(Sent::size).put(binaries).put(continuous).put(constraints));
+}
+
+std::vector<std::byte> progress_message(double bound, std::span<const ProductNode> path) {
+  return bytes_of(MessageWriter().put(Sent::progress).put(bound).put_all(path));
+}
+
+std::vector<std::byte> outcome_message(PlanStatus status, double bound, std::int64_t nodes,
+                                       std::span<const ProductNode> path) {
+  return bytes_of(MessageWriter().put(Sent::outcome).put(status).put(bound).put(nodes).put_all(path));
+}
+
+PlanResult result_of(const PlanRequest& request, const Coverage& coverage, const ChildResult& child) {
+  PlanResult result;
+  CbcOutcome out{{}, COIN_DBL_MAX, PlanStatus::time_limit, 0};
+  // A child killed before its outcome leaves its last incumbent and best bound, if any.
+  for (const auto& message : child.messages) {
+    MessageReader m(message);
+    switch (m.get<Sent>()) {
+      case Sent::size:
+        result.binaries = m.get<int>();
+        result.continuous = m.get<int>();
+        result.constraints = m.get<int>();
+        break;
+      case Sent::progress: {
+        out.bound = std::min(out.bound, m.get<double>());
+        auto path = m.get_all<ProductNode>();
+        if (valid_plan(*request.dag, request.source, path)) out.path = std::move(path);
+        break;
       }
+      case Sent::outcome:
+        out.status = m.get<PlanStatus>();
+        out.bound = m.get<double>();
+        out.nodes = m.get<std::int64_t>();
+        out.path = m.get_all<ProductNode>();
+        break;
     }
   }
   result.nodes_explored = out.nodes;
@@ -487,8 +511,9 @@ PlanResult MilpPlanner::solve(const PlanRequest& request) {
     result.status = out.status;
   }
   finish_result(request, coverage, result);
-  result.solve_ms = ms_since(start);
   return result;
 }
+
+}  // namespace milp_child
 
 }  // namespace eisp
