@@ -39,6 +39,48 @@ TEST(Cli, RunMarsEndsAtTheDockAndWritesATrace) {
   std::filesystem::remove(trace);
 }
 
+TEST(Cli, RunSummarisesThePlansStatuses) {
+  // Every step of the Mars mission is proven (README: 17 steps, t = 0-16).
+  const auto proven = test::run_eisp("run " + kMars + " --quiet");
+  ASSERT_EQ(proven.exit_code, 0) << proven.err;
+  EXPECT_NE(proven.out.find("\nplanning: 17 steps; 17 optimal\n"), std::string::npos) << proven.out;
+
+  // A node limit of 30 stops some steps: the line is the trace's statuses and largest gap.
+  const auto trace = std::filesystem::temp_directory_path() / "eisp_cli_summary_trace.json";
+  const auto r = test::run_eisp("run " + kMars + " --quiet --node-limit 30 --threads 1 --trace " + trace.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_text(trace.string()));
+  std::filesystem::remove(trace);
+  int planned = 0, optimal = 0, stopped = 0, widest_t = -1;
+  double widest = -1;
+  for (const auto& step : j["steps"]) {
+    if (step["status"].is_null()) continue;  // the goal
+    ++planned;
+    if (step["status"] == "optimal") {
+      ++optimal;
+      continue;
+    }
+    EXPECT_EQ(step["status"], "node_limit");
+    ++stopped;
+    const double gap = (step["bound"].get<double>() - step["objective"].get<double>()) / step["bound"].get<double>();
+    if (gap > widest) widest = gap, widest_t = step["t"].get<int>();
+  }
+  ASSERT_GT(optimal, 0);
+  ASSERT_GT(stopped, 0);
+  char expected[160];
+  std::snprintf(expected, sizeof expected,
+                "\nplanning: %d steps; %d optimal, %d node_limit; largest gap %.3f%% (t = %d)\n", planned, optimal,
+                stopped, 100 * widest, widest_t);
+  EXPECT_NE(r.out.find(expected), std::string::npos) << expected << r.out;
+
+  // A policy that solves no coverage plan: its decisions cut short by time_per_step_s.
+  const auto cut =
+      test::run_eisp("run " + kMars + " --quiet --policy pomcp --simulations 1000000 --time-per-step-s 0.001");
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_EQ(cut.out.find("planning:"), std::string::npos) << cut.out;
+  EXPECT_NE(cut.out.find("decisions cut short by the time limit\n"), std::string::npos) << cut.out;
+}
+
 TEST(Docs, OptionTableIsTheRegistry) {
   // docs/formats.md holds `eisp options` verbatim between its markers.
   const auto r = test::run_eisp("options");

@@ -267,7 +267,7 @@ struct StepStats {
 void count_step(StepStats& st, const PlanResult& r) {
   st.total_ms += r.solve_ms;
   st.max_ms = std::max(st.max_ms, r.solve_ms);
-  const double gap = r.bound > 0 ? (r.bound - r.objective) / r.bound : 0;
+  const double gap = r.relative_gap();
   st.gaps.push_back(gap);
   st.proven += r.proven_optimal();
   st.within += r.proven_optimal() || gap <= 1e-3 + 1e-9;  // (slack for a within_gap step's rounding)
@@ -383,7 +383,7 @@ void memory_row(const RuntimeCase& c, double limit) {
   for (int k = 0; k < 2; ++k) {
     r[k] = one_thread(step, {.credit_memory = k == 0 ? 4 : 2}, limit);
     std::printf(" %.1f | %lld | %.3f%% | %s |", r[k].solve_ms, static_cast<long long>(r[k].nodes_explored),
-                100 * (r[k].bound - r[k].objective) / r[k].bound, std::string(to_string(r[k].status)).c_str());
+                100 * r[k].relative_gap(), std::string(to_string(r[k].status)).c_str());
   }
   std::printf(" %.2f |\n", r[1].solve_ms / std::max(r[0].solve_ms, 1e-3));
   std::fflush(stdout);
@@ -396,7 +396,7 @@ void incumbent_row(const RuntimeCase& c, double limit) {
   const BnbPlanner::Settings settings[] = {{}, {.window_moves = 0}, {.widening_beams = false}};
   for (const BnbPlanner::Settings& setting : settings) {
     const PlanResult r = one_thread(step, setting, limit);
-    std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * (r.bound - r.objective) / r.bound,
+    std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * r.relative_gap(),
                 std::string(to_string(r.status)).c_str());
   }
   std::printf("\n");

@@ -23,6 +23,9 @@ void PlannerFlags::add_to(CLI::App& command, bool with_seed, bool with_policy) {
                                        std::string(option.description) + ", in " + option_range(option) +
                                            " (overrides the scenario's planner." +
                                            (key == "geometric_p" ? "energy_split." : "") + key + ")");
+    // The values are read as numbers and checked by the option's own rule (override_option):
+    // the help names what the option takes.
+    options_[key]->type_name(option.whole_number ? "INT" : "FLOAT");
   }
   command.add_option("--service-energy", service_energy_,
                      "fix E_kappa instead of drawing it (overrides planner.energy_split)");

@@ -67,6 +67,41 @@ void print_header(const RunArgs& args, const Scenario& scenario, const Mission& 
               "serviced", "objective", "bound", "solve_ms", "status");
 }
 
+// How the steps' decisions ended: for the policies that solve a coverage plan, the plans' statuses
+// and the largest gap of a plan not proven optimal ("planning: 125 steps; 48 optimal, 72
+// within_gap, 5 time_limit; largest gap 0.499% (t = 10)"); for the others, the decisions their
+// time limit cut short, if any. Nothing for a mission without a decision.
+void print_decisions(const Scenario& s, const MissionTrace& trace) {
+  constexpr PlanStatus kStatuses[] = {PlanStatus::optimal, PlanStatus::within_gap, PlanStatus::time_limit,
+                                      PlanStatus::node_limit, PlanStatus::fallback};
+  int planned = 0, decided = 0, cut = 0;
+  int count[std::size(kStatuses)] = {};
+  const StepRecord* widest = nullptr;  // the plan not proven optimal with the largest gap
+  for (const StepRecord& step : trace.steps) {
+    if (step.plan) {
+      ++planned;
+      for (std::size_t k = 0; k < std::size(kStatuses); ++k) count[k] += step.plan->status == kStatuses[k];
+      if (!step.plan->proven_optimal() && (!widest || step.plan->relative_gap() > widest->plan->relative_gap()))
+        widest = &step;
+    } else if (step.cell != s.goal) {  // (as print_step: an arrival at the goal decides nothing)
+      ++decided;
+      cut += step.at_limit;
+    }
+  }
+  if (planned > 0) {
+    std::string statuses;
+    for (std::size_t k = 0; k < std::size(kStatuses); ++k)
+      if (count[k] > 0)
+        statuses +=
+            (statuses.empty() ? "" : ", ") + std::to_string(count[k]) + " " + std::string(to_string(kStatuses[k]));
+    std::printf("planning: %d step%s; %s", planned, planned == 1 ? "" : "s", statuses.c_str());
+    if (widest) std::printf("; largest gap %.3f%% (t = %d)", 100 * widest->plan->relative_gap(), widest->t);
+    std::printf("\n");
+  } else if (cut > 0) {
+    std::printf("deciding: %d of %d decisions cut short by the time limit\n", cut, decided);
+  }
+}
+
 void run(RunArgs& args) {
   Scenario scenario = read_scenario(args.scenario);
   args.flags.apply(scenario);
@@ -85,6 +120,7 @@ void run(RunArgs& args) {
       "deciding %.1f ms in all\n",
       r.reached_goal ? "reached the goal" : "did NOT reach the goal", r.moves, r.targets_serviced,
       r.targets_serviced == 1 ? "" : "s", r.service_reward, r.motion_energy_used, r.service_energy_used, r.decide_ms);
+  print_decisions(scenario, trace);
   if (!args.trace.empty()) std::printf("trace written to %s\n", utf8::escape_for_terminal(args.trace).c_str());
 }
 

@@ -58,6 +58,9 @@ struct PlanResult {
   double bound = 0;               // proven upper bound on J (>= objective)
   PlanStatus status = PlanStatus::optimal;
   bool proven_optimal() const { return status == PlanStatus::optimal; }
+  // (bound - J) / bound: how far the plan may be from the optimum, as a fraction of its bound
+  // (0 when the bound is not positive).
+  double relative_gap() const { return bound > 0 ? (bound - objective) / bound : 0; }
   std::int64_t nodes_explored = 0;
   double solve_ms = 0;
   // Model size, for backends that build one (MILP); 0 otherwise.
