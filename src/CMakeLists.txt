@@ -21,6 +21,7 @@ add_library(eisp
   planning/planners/brute_force_planner.cpp
   planning/planners/milp_planner.cpp
   planning/planners/bnb_planner.cpp
+  planning/planners/route_anneal.cpp
   planning/planners/bnb_bound.cpp
   planning/planners/huge_pages.cpp
   planning/planners/worker_pool.cpp

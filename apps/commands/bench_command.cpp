@@ -551,17 +551,24 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
-    // The default drives the mission; the window search is measured on its states.
+    // The default drives the mission; the window search and the annealing are measured on its
+    // states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
-    BnbPlanner by_default, no_window({.window_moves = 0});
-    StepStats without;
-    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, &no_window, &without));
+    BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0});
+    Planner* const others[] = {&no_window, &no_anneal};
+    StepStats without[std::size(others)];
+    print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, others, without));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
-    print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without);
+    print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without[0]);
+    print_mission("32x32 E=128 8 targets", "bnb, no annealing, on the states of bnb", 1, without[1]);
     Scenario s32_gap = s32;  // a mission of its own: its steps end once within 0.1% (docs/design.md 25)
     s32_gap.planner.gap_tolerance = 1e-3;
-    print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001", 1, mission_steps(s32_gap, "bnb", 1, 0, 0));
+    BnbPlanner gap_default, gap_no_anneal({.anneal_share = 0});
+    StepStats gap_without;
+    print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001", 1,
+                  mission_steps(s32_gap, gap_default, 1, 0, 0, &gap_no_anneal, &gap_without));
+    print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001, no annealing, on its states", 1, gap_without);
   }
   const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n", worst,

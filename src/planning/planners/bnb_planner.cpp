@@ -11,11 +11,13 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 #include <thread>
 
 #include "eisp/planning/horizon.h"
 #include "eisp/planning/planners/bnb_bound.h"
+#include "eisp/planning/planners/route_anneal.h"
 #include "eisp/rng.h"
 
 namespace eisp {
@@ -1482,6 +1484,27 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     }
     if (search.stopped && search.status == PlanStatus::time_limit && Clock::now() <= deadline) search.stopped = false;
   };
+  // Simulated annealing from the incumbent until `until`, a chain per thread (seeds derived from
+  // the source node and the thread's index); the best plan of the first chain that found the
+  // highest J is offered.
+  const auto anneal = [&](Clock::time_point until) {
+    if (tables_.horizon > 0 || settings_.anneal_share <= 0 || search.best_path.empty() || Clock::now() >= until) return;
+    std::vector<AnnealResult> chains(static_cast<std::size_t>(tables_.threads), AnnealResult{{}, kNegInf, 0});
+    const std::vector<ProductNode> from = search.best_path;
+    tables_.pool->run(tables_.threads, [&](int i) {
+      try {
+        chains[static_cast<std::size_t>(i)] =
+            anneal_route(request, tables_.coverage, from, until,
+                         derive_seed(static_cast<std::uint64_t>(request.source), static_cast<std::uint64_t>(i)));
+      } catch (const std::bad_alloc&) {
+        // (a pool thread must not throw: that chain found nothing)
+      }
+    });
+    const auto best = std::max_element(chains.begin(), chains.end(), [](const AnnealResult& a, const AnnealResult& b) {
+      return a.objective < b.objective;
+    });
+    if (!best->path.empty()) search.offer_from_root(best->path);
+  };
   // On a DAG too large for the Lagrangian stage (the plain search ends at its limit), the window
   // search gets the last window_share of the limit: on the 200x200 E=800 mission at 0.5 s it
   // raised J by 18-37% at steps 13-19 (docs/benchmarks.md, "Re-run on 0.3.8").
@@ -1630,8 +1653,13 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const bool widen = settings_.widening_beams && tables_.horizon == 0 && !search.stopped;  // beams make full plans
     run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads, true);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
-      // Widening beams until 5/8 of the limit, then the window search until 3/4.
-      widening_beams(search, request.source, beam, start + (deadline - start) * 5 / 8, next_width);
+      // Simulated annealing over the incumbent's route and widening beams until 5/8 of the limit,
+      // then the window search until 3/4.
+      const auto beams_until = start + (deadline - start) * 5 / 8;
+      anneal(
+          std::min(beams_until, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                   (deadline - start) * std::clamp(settings_.anneal_share, 0.0, 1.0))));
+      widening_beams(search, request.source, beam, beams_until, next_width);
       window_search(start + (deadline - start) * 3 / 4);
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {

@@ -72,6 +72,10 @@ class BnbPlanner final : public Planner {
     // search (improve, below) with windows of window_moves moves, then 2 more each time the
     // incumbent is a local optimum, until 3/4 of the limit; then the passes go on. Below 2: none.
     int window_moves = 8;
+    // A step not proven in half its limit: simulated annealing over the incumbent's route
+    // (route_anneal.h), one chain per thread, for this share of the limit from half of it; the
+    // widening beams get what is left before 5/8 of it (docs/design.md 32). 0: none.
+    double anneal_share = 0.125;
     // On a DAG with more edges from the source than serial_plain_edges (the plain search ends at
     // the limit, and there is no Lagrangian stage), the window search gets this last share of the
     // limit, from the plain search's incumbent.
