@@ -20,8 +20,8 @@ constexpr int opposite(int m) {
 
 class Route {
  public:
-  Route(const PlanRequest& request) : dag_(*request.dag), source_(request.source), cols_(request.grid->cols()),
-                                      rows_(request.grid->rows()) {}
+  Route(const PlanRequest& request)
+      : dag_(*request.dag), source_(request.source), cols_(request.grid->cols()), rows_(request.grid->rows()) {}
 
   std::vector<int> moves_of(std::span<const ProductNode> plan) const {
     std::vector<int> moves;
@@ -138,7 +138,8 @@ AnnealResult anneal_route(const PlanRequest& request, const Coverage& coverage, 
     ++best.evaluations;
     const double J = coverage.objective(cells);
     if (J < current) {
-      const double T = hot * std::pow(cold / hot, std::min(1.0, std::chrono::duration<double>(now - start).count() / span));
+      const double T =
+          hot * std::pow(cold / hot, std::min(1.0, std::chrono::duration<double>(now - start).count() / span));
       if (rng.uniform() >= std::exp((J - current) / T)) continue;
     }
     current = J;
