@@ -533,11 +533,15 @@ void bench_large(const BenchArgs& args) {
   const int steps = args.quick ? 5 : args.large_steps;
   // The time-limit check: every step's solve_ms <= 1.1 x limit + 5 ms (SPEC §6, time_limit_s).
   const Scenario huge = generate_scenario({200, 200, 800, 6}, 1);
-  BnbPlanner huge_default, huge_no_window({.window_moves = 0});
-  StepStats hn;
-  const StepStats h = mission_steps(huge, huge_default, 0.5, 0, steps, &huge_no_window, &hn);
+  BnbPlanner huge_default, huge_no_window({.window_moves = 0}), huge_no_anneal({.anneal_share = 0});
+  Planner* const huge_others[] = {&huge_no_window, &huge_no_anneal};
+  StepStats huge_without[std::size(huge_others)];
+  const StepStats h = mission_steps(huge, huge_default, 0.5, 0, steps, huge_others, huge_without);
+  const StepStats& hn = huge_without[0];
   print_mission("200x200 E=800 6 targets (first steps)", "bnb", 0.5, h);
   print_mission("200x200 E=800 6 targets (first steps)", "bnb, no window search, on the states of bnb", 0.5, hn);
+  print_mission("200x200 E=800 6 targets (first steps)", "bnb, no annealing, on the states of bnb", 0.5,
+                huge_without[1]);
   const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
   print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
   // A world whose MILP is built in time and that CBC cannot solve within its limit: the step's
@@ -570,7 +574,8 @@ void bench_large(const BenchArgs& args) {
                   mission_steps(s32_gap, gap_default, 1, 0, 0, &gap_no_anneal, &gap_without));
     print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001, no annealing, on its states", 1, gap_without);
   }
-  const double worst = std::max({h.max_ms, hn.max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
+  const double worst =
+      std::max({h.max_ms, hn.max_ms, huge_without[1].max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
   std::printf("Time-limit check (100x100, milp, 2 s): slowest step %.1f ms against 1.1 x 2000 + 5 = 2205 ms: %s\n\n",

@@ -1507,7 +1507,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   };
   // On a DAG too large for the Lagrangian stage (the plain search ends at its limit), the window
   // search gets the last window_share of the limit: on the 200x200 E=800 mission at 0.5 s it
-  // raised J by 18-37% at steps 13-19 (docs/benchmarks.md, "Re-run on 0.3.8").
+  // raised J by 18-37% at steps 13-19 (docs/benchmarks.md, "Re-run on 0.3.8"). Since 0.4.5 the
+  // annealing takes the first half of that share.
   const bool huge =
       edges_from_source > settings_.serial_plain_edges && settings_.window_moves >= 2 && request.horizon == 0;
   if (huge)
@@ -1520,6 +1521,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   if (huge && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
     search.deadline = deadline;
     search.stopped = false;
+    // Annealing the route for the first half of it (docs/design.md 32), the window search after.
+    if (settings_.anneal_share > 0) anneal(Clock::now() + (deadline - Clock::now()) / 2);
     window_search(deadline);
     if (!search.stopped || search.status != PlanStatus::node_limit) search.status = PlanStatus::time_limit;
     search.stopped = true;  // the plain search did not end: its open bound stays

@@ -74,7 +74,8 @@ class BnbPlanner final : public Planner {
     int window_moves = 8;
     // A step not proven in half its limit: simulated annealing over the incumbent's route
     // (route_anneal.h), one chain per thread, for this share of the limit from half of it; the
-    // widening beams get what is left before 5/8 of it (docs/design.md 32). 0: none.
+    // widening beams get what is left before 5/8 of it (docs/design.md 32). On a DAG above
+    // serial_plain_edges, the annealing takes the first half of window_share instead. 0: none.
     double anneal_share = 0.125;
     // On a DAG with more edges from the source than serial_plain_edges (the plain search ends at
     // the limit, and there is no Lagrangian stage), the window search gets this last share of the
