@@ -1490,11 +1490,10 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const auto anneal = [&](Clock::time_point until) {
     if (tables_.horizon > 0 || settings_.anneal_share <= 0 || search.best_path.empty() || Clock::now() >= until) return;
     std::vector<AnnealResult> chains(static_cast<std::size_t>(tables_.threads), AnnealResult{{}, kNegInf, 0});
-    const std::vector<ProductNode> from = search.best_path;
-    tables_.pool->run(tables_.threads, [&](int i) {
+    tables_.pool->run(tables_.threads, [&](int i) {  // (the incumbent does not change meanwhile)
       try {
         chains[static_cast<std::size_t>(i)] =
-            anneal_route(request, tables_.coverage, from, until,
+            anneal_route(request, tables_.coverage, search.best_path, until,
                          derive_seed(static_cast<std::uint64_t>(request.source), static_cast<std::uint64_t>(i)));
       } catch (const std::bad_alloc&) {
         // (a pool thread must not throw: that chain found nothing)
@@ -1522,7 +1521,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.deadline = deadline;
     search.stopped = false;
     // Annealing the route for the first half of it (docs/design.md 32), the window search after.
-    if (settings_.anneal_share > 0) anneal(Clock::now() + (deadline - Clock::now()) / 2);
+    anneal(Clock::now() + (deadline - Clock::now()) / 2);
     window_search(deadline);
     if (!search.stopped || search.status != PlanStatus::node_limit) search.status = PlanStatus::time_limit;
     search.stopped = true;  // the plain search did not end: its open bound stays

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eisp/planning/planners/bnb_bound.h"
 #include "eisp/rng.h"
 
 namespace eisp {
@@ -12,7 +13,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int kRowStep[4] = {-1, 0, 1, 0};  // N, E, S, W
+constexpr int kRowStep[4] = {-1, 0, 1, 0};  // N, E, S, W (bnb_bound::move_direction)
 constexpr int kColStep[4] = {0, 1, 0, -1};
 constexpr int opposite(int m) {
   return (m + 2) % 4;
@@ -26,10 +27,8 @@ class Route {
   std::vector<int> moves_of(std::span<const ProductNode> plan) const {
     std::vector<int> moves;
     moves.reserve(plan.size());
-    for (std::size_t k = 1; k < plan.size(); ++k) {
-      const CellId d = dag_.cell(plan[k]) - dag_.cell(plan[k - 1]);
-      moves.push_back(d == -cols_ ? 0 : d == cols_ ? 2 : d == 1 ? 1 : 3);
-    }
+    for (std::size_t k = 1; k < plan.size(); ++k)
+      moves.push_back(bnb_bound::move_direction(dag_.cell(plan[k - 1]), dag_.cell(plan[k]), cols_));
     return moves;
   }
 
@@ -119,9 +118,7 @@ bool change(const std::vector<int>& moves, std::vector<int>& out, Rng& rng) {
 AnnealResult anneal_route(const PlanRequest& request, const Coverage& coverage, std::span<const ProductNode> plan,
                           Clock::time_point until, std::uint64_t seed) {
   AnnealResult best{{plan.begin(), plan.end()}, 0, 0};
-  std::vector<CellId> cells;
-  cells.reserve(plan.size());
-  for (const ProductNode v : plan) cells.push_back(request.dag->cell(v));
+  std::vector<CellId> cells = path_cells(*request.dag, plan);
   best.objective = coverage.objective(cells);
   const Route route(request);
   std::vector<int> moves = route.moves_of(plan), changed;
