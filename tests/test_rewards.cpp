@@ -57,21 +57,74 @@ TEST(Rewards, UnobservedRewardWithNoServiceEnergyIsZero) {
   EXPECT_NEAR(RewardModel(s, 2.5).unobserved_reward(50), 2.5 * 14 / (50.0 * 2), 1e-12);
 }
 
-TEST(Coverage, MatchesTheDefinitionOnRandomPaths) {
-  std::mt19937 rng(99);
-  for (int i = 0; i < 300; ++i) {
+CellId random_free_cell(const Grid& grid, std::mt19937& rng) {
+  CellId x;
+  do x = static_cast<CellId>(rng() % grid.size());
+  while (grid.blocked(x));
+  return x;
+}
+
+// f(instance, its coverage, rng, i) on `count` random instances of 2x2 to 6x6 grids (blocked
+// cells, D up to 3), drawn from `rng`.
+template <class F>
+void on_random_coverages(std::mt19937& rng, int count, F&& f) {
+  for (int i = 0; i < count; ++i) {
     const test::TinyInstance t = test::random_instance(rng, 2 + i % 5, 2 + (i / 5) % 5, 3);
     const Coverage cov(t.grid, t.rewards, t.D, t.lambda);
+    f(t, cov, i);
+  }
+}
+
+TEST(Coverage, MatchesTheDefinitionOnRandomPaths) {
+  std::mt19937 rng(99);
+  on_random_coverages(rng, 300, [&](const test::TinyInstance& t, const Coverage& cov, int) {
     std::vector<CellId> visited;
     const int n = 1 + static_cast<int>(rng() % 6);
-    for (int k = 0; k < n; ++k) {
-      CellId x;
-      do x = static_cast<CellId>(rng() % t.grid.size());
-      while (t.grid.blocked(x));
-      visited.push_back(x);
-    }
+    for (int k = 0; k < n; ++k) visited.push_back(random_free_cell(t.grid, rng));
     EXPECT_NEAR(cov.objective(visited), test::coverage_by_definition(t.grid, t.rewards, t.D, t.lambda, visited), 1e-9);
-  }
+  });
+}
+
+TEST(CoverageCount, FollowsTheObjectiveOfItsCellsThroughAddsAndRemovals) {
+  // Random walks of adds and removals (repeats included) on random grids: after every change the
+  // running J equals Coverage::objective of the multiset, and the definition's.
+  std::mt19937 rng(20261222);
+  on_random_coverages(rng, 200, [&](const test::TinyInstance& t, const Coverage& cov, int i) {
+    std::vector<CellId> cells;
+    CoverageCount count(cov);
+    for (int k = 0; k < 40; ++k) {
+      if (!cells.empty() && rng() % 3 == 0) {
+        const std::size_t at = rng() % cells.size();
+        count.remove(cells[at]);
+        cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(at));
+      } else {
+        cells.push_back(random_free_cell(t.grid, rng));
+        count.add(cells.back());
+      }
+      ASSERT_NEAR(count.objective(), cov.objective(cells), 1e-9) << "instance " << i << ", change " << k;
+    }
+    EXPECT_NEAR(count.objective(), test::coverage_by_definition(t.grid, t.rewards, t.D, t.lambda, cells), 1e-9);
+    const CoverageCount fresh(cov, cells);
+    EXPECT_NEAR(fresh.objective(), count.objective(), 1e-9);
+  });
+}
+
+TEST(CoverageCount, HandComputedReplace) {
+  // The corridor below: {0, 1} has J 4; 1 replaced by 3 ({0, 3}): cell 3 at 8, cell 2 seen from
+  // 3 at 0.5 x 4, cell 1 from 0 at 0.5 x 2: 11; back: 4 again. Removing the last cell: 0.
+  const Grid g(1, 4);
+  const std::vector<double> R{-1, 2, 4, 8};
+  const Coverage cov(g, R, 1, 0.5);
+  const std::vector<CellId> start{0, 1}, one{1}, three{3};
+  CoverageCount count(cov, start);
+  EXPECT_DOUBLE_EQ(count.objective(), 4.0);
+  count.replace(one, three);
+  EXPECT_DOUBLE_EQ(count.objective(), 8 + 2 + 1);
+  count.replace(three, one);
+  EXPECT_DOUBLE_EQ(count.objective(), 4.0);
+  count.remove(1);
+  count.remove(0);
+  EXPECT_DOUBLE_EQ(count.objective(), 0.0);
 }
 
 TEST(Coverage, HandComputedCorridor) {

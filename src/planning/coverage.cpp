@@ -13,6 +13,7 @@ Coverage::Coverage(const Grid& grid, std::span<const double> rewards, int D, dou
 void Coverage::assign(const Grid& grid, std::span<const double> rewards, int D, double lambda) {
   std::vector<double> discount(D + 1);
   for (int d = 0; d <= D; ++d) discount[d] = std::pow(lambda, d);
+  D_ = D;
   first_.assign(1, 0);
   terms_.clear();
   first_.reserve(grid.size() + 1);
@@ -49,6 +50,42 @@ double Coverage::trivial_bound() const {
   double sum = 0;
   for (double b : best) sum += b;
   return sum;
+}
+
+CoverageCount::CoverageCount(const Coverage& coverage, std::span<const CellId> cells)
+    : coverage_(coverage),
+      width_(coverage.D() + 1),
+      count_(static_cast<std::size_t>(coverage.cells()) * static_cast<std::size_t>(width_), 0),
+      weight_(count_.size(), 0.0),
+      nearest_(static_cast<std::size_t>(coverage.cells()), width_) {
+  for (const CellId v : cells) add(v);
+}
+
+void CoverageCount::add(CellId v) {
+  for (const CoverageTerm& t : coverage_.seen_from(v)) {
+    const std::size_t k = index(t.cell, t.distance);
+    weight_[k] = t.weight;
+    if (count_[k]++ == 0 && t.distance < nearest_[t.cell]) {
+      J_ += t.weight - nearest_weight(t.cell);
+      nearest_[t.cell] = t.distance;
+    }
+  }
+}
+
+void CoverageCount::remove(CellId v) {
+  for (const CoverageTerm& t : coverage_.seen_from(v)) {
+    if (--count_[index(t.cell, t.distance)] > 0 || t.distance != nearest_[t.cell]) continue;
+    int d = t.distance + 1;
+    while (d < width_ && count_[index(t.cell, d)] == 0) ++d;
+    nearest_[t.cell] = d;
+    J_ += nearest_weight(t.cell) - t.weight;
+  }
+}
+
+void CoverageCount::replace(std::span<const CellId> out, std::span<const CellId> in) {
+  // (the cells added first: a cell in both is never unseen in between)
+  for (const CellId v : in) add(v);
+  for (const CellId v : out) remove(v);
 }
 
 }  // namespace eisp

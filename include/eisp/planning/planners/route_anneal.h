@@ -3,7 +3,9 @@
 // a move taken out and put in elsewhere (the cells between shift by one), two moves swapped, a
 // pair of opposite moves put in or taken out (a detour of two moves more or less), or both of
 // the last at once. A string is a plan when its walk from the source is a path of the product
-// DAG that first reaches a goal node at its end, so every plan it returns is a valid one.
+// DAG that first reaches a goal node at its end, so every plan it returns is a valid one. A
+// change is valued by the cells it changes (CoverageCount), its walk checked from its first
+// changed move (docs/design.md 33).
 #pragma once
 
 #include <chrono>
