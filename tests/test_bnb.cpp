@@ -196,6 +196,44 @@ TEST(Bnb, AGapToleranceEndsAHardStepOnceItsPlanIsProvenWithinIt) {
   }
 }
 
+TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
+  // Hard first steps cut short at their limit: with a late gap their last passes first search
+  // above the floor that proves the incumbent within it. Every bound is at least the optimum (of
+  // a planner with no limit) and every J at most it; a step whose late floor was proven is
+  // within the late gap. The limits put some steps' last quarter after their descent and beams
+  // (the late passes), and some of those steps are proven within the gap there.
+  int proven = 0, cut = 0;
+  for (const RuntimeCase c : {RuntimeCase::with_spare(10, 24), RuntimeCase::with_spare(10, 26),
+                              RuntimeCase::with_spare(20, 36), RuntimeCase::with_spare(20, 44)}) {
+    const auto step = first_step(c);
+    PlanRequest req = step->request(60);
+    req.threads = 1;
+    BnbPlanner exact_planner;
+    const PlanResult exact = exact_planner.solve(req);
+    ASSERT_EQ(exact.status, PlanStatus::optimal) << c.label();
+    for (const double limit : {0.02, 0.05, 0.1, 0.2})
+      for (const double late_gap : {0.0005, 0.001, 0.003}) {
+        SCOPED_TRACE(c.label() + " spare " + std::to_string(c.spare()) + ", limit " + std::to_string(limit) +
+                     " s, late gap " + std::to_string(late_gap));
+        BnbPlanner bnb({.late_gap = late_gap});
+        PlanRequest cut_short = req;
+        cut_short.time_limit_s = limit;
+        const PlanResult r = bnb.solve(cut_short);
+        test::expect_valid_plan(cut_short, r);
+        EXPECT_GE(r.bound, exact.objective - 1e-9);
+        EXPECT_LE(r.objective, exact.objective + 1e-9);
+        cut += r.status == PlanStatus::time_limit;
+        if (bnb.late_gap_proven()) {
+          ++proven;
+          EXPECT_LE(r.bound - r.objective, late_gap * r.bound + 1e-9);
+        }
+      }
+  }
+  RecordProperty("cut_short", cut);
+  RecordProperty("late_gap_proven", proven);
+  EXPECT_GT(proven, 0);
+}
+
 TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {
   // The optimum as warm start and a node limit of 0: it is returned, unproven. (Warm starts that
   // keep the optimum: the contract suite, for every backend.)

@@ -555,17 +555,18 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
-    // The default drives the mission; the window search and the annealing are measured on its
-    // states.
+    // The default drives the mission; the window search, the annealing and the late gap are
+    // measured on its states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
-    BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0});
-    Planner* const others[] = {&no_window, &no_anneal};
+    BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0}), no_late({.late_gap = 0});
+    Planner* const others[] = {&no_window, &no_anneal, &no_late};
     StepStats without[std::size(others)];
     print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, others, without));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
     print_mission("32x32 E=128 8 targets", "bnb, credit memory 2", 1, mission_steps(s32, memory2, 1, 0, 0));
     print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without[0]);
     print_mission("32x32 E=128 8 targets", "bnb, no annealing, on the states of bnb", 1, without[1]);
+    print_mission("32x32 E=128 8 targets", "bnb, no late gap, on the states of bnb", 1, without[2]);
     Scenario s32_gap = s32;  // a mission of its own: its steps end once within 0.1% (docs/design.md 25)
     s32_gap.planner.gap_tolerance = 1e-3;
     BnbPlanner gap_default, gap_no_anneal({.anneal_share = 0});

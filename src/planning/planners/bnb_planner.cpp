@@ -158,8 +158,10 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
   std::vector<ProductNode> path;
   std::vector<ProductNode> best_path;
   double best = kNegInf;
-  double open_bound = kNegInf;  // max bound of the subtrees left unexplored at a stop
-  double gap_tolerance = 0;     // PlanRequest::gap_tolerance
+  double open_bound = kNegInf;    // max bound of the subtrees left unexplored at a stop
+  double gap_tolerance = 0;       // PlanRequest::gap_tolerance
+  double floor_gap = 0;           // the passes' least floor gap (Settings::late_gap, passes)
+  bool floor_gap_proven = false;  // a pass with the floor of floor_gap found no better plan
   std::int64_t nodes = 0;
   PlanStatus status = PlanStatus::optimal;
   bool stopped = false;
@@ -651,9 +653,15 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       // With a gap tolerance, no floor below the one whose pass (if it finds no better plan) ends
       // the step: the f with f - best = gap_tolerance x f.
       if (gap_tolerance > 0) floor = std::max(floor, best + gap_tolerance * std::abs(best) / (1 - gap_tolerance));
+      // With a floor gap, the same floor for it while the gap is above it (a pass that finds no
+      // better plan then proves the incumbent within it; the next ones search without a floor).
+      const double gap_floor = best + floor_gap * std::abs(best) / (1 - floor_gap);
+      const bool at_gap_floor = floor_gap > 0 && gap > gap_floor - best + beyond(best) && gap_floor >= floor;
+      if (at_gap_floor) floor = gap_floor;
       run_pass();  // its table entries are forgotten after it: they were finished under the floor
       if (stopped || best > floor) break;
       upper = floor;
+      floor_gap_proven = floor_gap_proven || at_gap_floor;
     }
   }
   void passes(ProductNode source, double J0, double& upper) {
@@ -1391,6 +1399,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
   beams_best_ = search_best_ = kNegInf;
+  late_gap_proven_ = false;
   beams_nodes_ = shared_subtrees_ = 0;
   last_pick_ = Pick::none;
   const bool built = bnb_bound::build(request, tables_, deadline);
@@ -1656,7 +1665,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads, true);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
       // Simulated annealing over the incumbent's route and widening beams until 5/8 of the limit,
-      // then the window search until 3/4.
+      // then the window search until 3/4, then the passes (first to within late_gap).
       const auto beams_until = start + (deadline - start) * 5 / 8;
       anneal(
           std::min(beams_until, Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -1666,6 +1675,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();
+        search.floor_gap = settings_.late_gap;
         run_passes(deadline, tables_.threads, true);
       }
     }
@@ -1675,6 +1685,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   critical_nodes_ = search.nodes - parallel_nodes + longest_nodes;
   last_pick_ = search.picked;
   search_best_ = search.best;
+  late_gap_proven_ = search.floor_gap_proven;
   search.undo(dag.cell(request.source));
 
   PlanResult result;

@@ -87,6 +87,11 @@ class BnbPlanner final : public Planner {
     // then takes the first of those, with no search of its own, when they hold its plan
     // (docs/design.md 31). Off: the pick always searches.
     bool pick_in_pass = true;
+    // A step not proven by 3/4 of its limit, its incumbent not proven within this fraction of
+    // its bound: its last passes search first only for plans above the floor where a pass that
+    // finds none proves it within that gap (bound - J <= late_gap x bound), then go on to prove
+    // it optimal (docs/design.md 34). 0: the passes as before 3/4.
+    double late_gap = 0.001;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -100,6 +105,9 @@ class BnbPlanner final : public Planner {
   // The J of the incumbent the last solve's search ended with: its result's objective (up to
   // rounding), whichever thread found the plan.
   double search_best() const { return search_best_; }
+  // Whether the last solve's late passes proved its incumbent within Settings::late_gap (a pass
+  // with that floor found no better plan).
+  bool late_gap_proven() const { return late_gap_proven_; }
   // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
   // out of subtrees takes the unexplored children of a busy one's shallowest open node).
   std::int64_t shared_subtrees() const { return shared_subtrees_; }
@@ -216,6 +224,7 @@ class BnbPlanner final : public Planner {
   Pick last_pick_ = Pick::none;
   double beams_best_ = -std::numeric_limits<double>::infinity();
   double search_best_ = -std::numeric_limits<double>::infinity();
+  bool late_gap_proven_ = false;
 };
 
 }  // namespace eisp
