@@ -1675,7 +1675,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();
-        search.floor_gap = settings_.late_gap;
+        search.floor_gap = std::clamp(settings_.late_gap, 0.0, 0.5);
         run_passes(deadline, tables_.threads, true);
       }
     }

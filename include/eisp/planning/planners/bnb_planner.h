@@ -90,7 +90,7 @@ class BnbPlanner final : public Planner {
     // A step not proven by 3/4 of its limit, its incumbent not proven within this fraction of
     // its bound: its last passes search first only for plans above the floor where a pass that
     // finds none proves it within that gap (bound - J <= late_gap x bound), then go on to prove
-    // it optimal (docs/design.md 34). 0: the passes as before 3/4.
+    // it optimal (docs/design.md 34). 0: the passes as before 3/4. Clamped to [0, 0.5].
     double late_gap = 0.001;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
