@@ -17,8 +17,6 @@ namespace eisp::bnb_bound {
 namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-constexpr int kRowStep[4] = {-1, 0, 1, 0};
-constexpr int kColStep[4] = {0, 1, 0, -1};
 
 void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   const Grid& grid = *request.grid;

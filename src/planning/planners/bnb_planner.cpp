@@ -637,6 +637,9 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
     open_bound = upper;
     return true;
   }
+  // The floor f whose pass, if it finds no plan above it, proves the incumbent within `gap` of
+  // its bound: f - best = gap x f.
+  double floor_within(double gap) const { return best + gap * std::abs(best) / (1 - gap); }
   // Aspiration passes (run_pass searches from the root; `upper` is a proven bound): while the
   // gap between the incumbent and `upper` is large, search only for plans above a floor halfway
   // between them. A pass that finds one ends as a plain search (its floor is then below the
@@ -651,11 +654,11 @@ struct alignas(64) Search {  // cache-line aligned: each thread writes its own
       const double share = pass++ == 0 ? kAspiration : kAspirationLater;
       floor = gap > kAspirationMinGap * std::max(1.0, std::abs(best)) ? best + share * gap : kNegInf;
       // With a gap tolerance, no floor below the one whose pass (if it finds no better plan) ends
-      // the step: the f with f - best = gap_tolerance x f.
-      if (gap_tolerance > 0) floor = std::max(floor, best + gap_tolerance * std::abs(best) / (1 - gap_tolerance));
+      // the step.
+      if (gap_tolerance > 0) floor = std::max(floor, floor_within(gap_tolerance));
       // With a floor gap, the same floor for it while the gap is above it (a pass that finds no
       // better plan then proves the incumbent within it; the next ones search without a floor).
-      const double gap_floor = best + floor_gap * std::abs(best) / (1 - floor_gap);
+      const double gap_floor = floor_within(floor_gap);
       const bool at_gap_floor = floor_gap > 0 && gap > gap_floor - best + beyond(best) && gap_floor >= floor;
       if (at_gap_floor) floor = gap_floor;
       run_pass();  // its table entries are forgotten after it: they were finished under the floor

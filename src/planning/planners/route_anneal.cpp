@@ -12,9 +12,9 @@ namespace eisp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using bnb_bound::kColStep;
+using bnb_bound::kRowStep;
 
-constexpr int kRowStep[4] = {-1, 0, 1, 0};  // N, E, S, W (bnb_bound::move_direction)
-constexpr int kColStep[4] = {0, 1, 0, -1};
 constexpr int opposite(int m) {
   return (m + 2) % 4;
 }
@@ -59,9 +59,8 @@ class Route {
       const int row = c / cols_ + kRowStep[moves[k]], col = c % cols_ + kColStep[moves[k]];
       if (row < 0 || row >= grid_.rows() || col < 0 || col >= cols_) return false;
       c = row * cols_ + col;
-      if (to_goal_[c] < 0 || grid_.blocked(c)) return false;
       e -= grid_.cost(c);
-      if (e < to_goal_[c]) return false;
+      if (to_goal_[c] < 0 || e < to_goal_[c]) return false;  // (blocked cells: -1)
       cells.push_back(c);
       energies.push_back(e);
     }

@@ -57,6 +57,10 @@ inline constexpr int next_slot(int slots, int m, int s) {
   return L == 1 ? code : slot_offset(L) + code;
 }
 
+// The row and column steps of the moves 0-3 (N, E, S, W), as move_direction numbers them.
+inline constexpr int kRowStep[4] = {-1, 0, 1, 0};
+inline constexpr int kColStep[4] = {0, 1, 0, -1};
+
 // Direction of the move y -> z between grid neighbours (N/S tested first: with one column,
 // +-1 is a vertical move).
 inline int move_direction(CellId y, CellId z, int cols) {
