@@ -22,4 +22,4 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # time-limit property tests (a step's own clock against its slack) and the late-gap test (which
 # needs steps that reach their last quarter unproven and are proven within the gap there) run in
 # the Release suite only: the sanitizers slow every node, not the clock.
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds|LateGap"
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds|LateGap|WideBeamBeside"

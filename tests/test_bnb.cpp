@@ -840,6 +840,44 @@ TEST(Bnb, TheBeamDoesNotDependOnTheThreadCount) {
   EXPECT_GE(completed, 2);
 }
 
+// The wide beam beside the descent (Settings::wide_beam_beside): on 2 and 4 threads, first
+// steps whose memory-4 descent runs on a thread of its own (it outlasts the first beam beside it
+// on 9x9-10x10 grids with 20-26 spare moves) run a memory-2 beam 4x as wide there, in place of
+// the early beams after the descent. The proven plan is the one thread's, with it or without it.
+// The beam runs when the descent is still going after the first one: a matter of timing, so the
+// test runs in the Release suite only (scripts/sanitize.sh). There it ran on all four steps on
+// 2 threads in three runs (and on 1-3 of them on 4 threads, on 2 cores).
+TEST(Bnb, TheWideBeamBesideTheDescentKeepsTheProvenPlan) {
+  int ran = 0;  // on 2 threads (on 4, the three beam threads and the descent share 2 cores here)
+  for (const auto& [n, spare] : {std::pair{9, 20}, {10, 22}, {10, 24}, {10, 26}}) {
+    SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + " spare " + std::to_string(spare));
+    const auto step = first_step({n, 2 * n - 3 + spare});
+    PlanRequest req = step->request(120);
+    req.threads = 1;
+    BnbPlanner one;
+    const PlanResult proven = one.solve(req);
+    ASSERT_EQ(proven.status, PlanStatus::optimal);
+    EXPECT_FALSE(one.wide_beam_beside_ran());  // (no thread beside the descent)
+    for (int threads : {2, 4})
+      for (const bool wide : {true, false}) {
+        SCOPED_TRACE(std::to_string(threads) + " threads" + (wide ? "" : ", no wide beam"));
+        BnbPlanner bnb({.wide_beam_beside = wide});
+        req.threads = threads;
+        const PlanResult r = bnb.solve(req);
+        ASSERT_EQ(r.status, PlanStatus::optimal);
+        EXPECT_EQ(r.path, proven.path);
+        EXPECT_NEAR(r.objective, proven.objective, 1e-9);
+        if (wide) {
+          if (threads == 2) ran += bnb.wide_beam_beside_ran();
+        } else {
+          EXPECT_FALSE(bnb.wide_beam_beside_ran());
+        }
+      }
+  }
+  RecordProperty("wide_beam_ran", ran);
+  EXPECT_GE(ran, 3);
+}
+
 TEST(Bnb, ThreadsShareSubtreesAndKeepTheOptimumAndAnAdmissibleBound) {
   // First steps whose passes take 10^5-10^6 nodes: on 2 and 4 threads the passes hand subtrees
   // to idle threads (work sharing), the proven plan is the one thread's, and with a node limit

@@ -1402,7 +1402,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
   beams_best_ = search_best_ = kNegInf;
-  late_gap_proven_ = false;
+  late_gap_proven_ = wide_beside_ran_ = false;
   beams_nodes_ = shared_subtrees_ = 0;
   last_pick_ = Pick::none;
   const bool built = bnb_bound::build(request, tables_, deadline);
@@ -1600,13 +1600,17 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     };
     const auto width = static_cast<std::size_t>(std::max(1, settings_.beam_width));
     if (two_beams) search.recount(request.rewards);  // (of the multipliers the memory-2 descent left)
-    std::vector<ProductNode> held;                   // the memory-2 beam's plan, if it was better
-    const auto held_beam = [&] {
+    std::vector<ProductNode> held;                   // the memory-2 beams' best plan, if it was better
+    double held_J = kNegInf;
+    const auto held_beam = [&](std::size_t w) {
       const double before = search.best;
       std::vector<ProductNode> incumbent = search.best_path;
-      beam(width);
-      if (search.best > before) {
+      beam(w);
+      if (search.best > std::max(before, held_J)) {
         held = std::move(search.best_path);
+        held_J = search.best;
+      }
+      if (search.best > before) {
         search.best = before;
         search.best_path = std::move(incumbent);
       }
@@ -1626,24 +1630,35 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
         bnb_bound::tighten(request, t, known, settings_.long_memory_iterations, std::min(long_until, until), collect,
                            {}, settings_.long_memory_theta, until);
     };
+    // With early beams, the first of them (4x as wide) runs at memory 2 beside the descent too,
+    // when the descent is still running after the first beam (Settings::wide_beam_beside). It
+    // then stands for the early beams at memory 4 after the descent (docs/design.md 35).
+    bool wide_beside = false;
     if (beside) {
       bnb_bound::lend_descent(request, tables_, descent_);
       std::exception_ptr error;
+      std::atomic<bool> descended = false;
       std::jthread descent([&] {
         try {
           descend(descent_);
         } catch (...) {
           error = std::current_exception();  // (rethrown on the step's thread)
         }
+        descended.store(true, std::memory_order_release);
       });
       --beam_threads;
-      held_beam();
+      held_beam(width);
+      if (settings_.early_beams && settings_.wide_beam_beside && !search.stopped &&
+          !descended.load(std::memory_order_acquire)) {
+        wide_beside = wide_beside_ran_ = true;
+        held_beam(4 * width);
+      }
       descent.join();
       beam_threads = tables_.threads;
       bnb_bound::take_descent(tables_, descent_, lengthened);
       if (error) std::rethrow_exception(error);
     } else {
-      if (two_beams) held_beam();
+      if (two_beams) held_beam(width);
       descend(tables_);
     }
     for (const auto& plan : descent_plans) search.offer_from_root(plan);
@@ -1652,11 +1667,12 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     if (!search.stopped) search.dive(request.source, kNoSlot, J0);
     // Beams for the incumbent (they make full plans: not with a horizon). The first (again, at
     // memory 4), then (early beams) wider ones while they improve it, for as long as the step
-    // has taken so far. None when the incumbent is already within the gap tolerance.
+    // has taken so far (not after the wide beam beside the descent: it stood for them). None
+    // when the incumbent is already within the gap tolerance, or a limit stopped the beams before.
     const bool within = search.stop_within_gap(upper);
     std::size_t next_width = 4 * width;
-    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within) beam(width);
-    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped) {
+    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within && !search.stopped) beam(width);
+    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped && !wide_beside) {
       const auto now = Clock::now();
       next_width =
           widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);

@@ -64,6 +64,10 @@ class BnbPlanner final : public Planner {
     // the memory-4 DP runs on one, beside it: the descent on a thread of its own, the beam on the
     // others), its plan held back until the early beams are done (docs/design.md 24).
     bool beam_before_descent = true;
+    // With early beams, when the memory-2 beam beside the descent is done before it: a beam 4x as
+    // wide at memory 2 there too, in the time the descent leaves those threads idle. It stands
+    // for the early beams (memory 4, after the descent): they do not run then (docs/design.md 35).
+    bool wide_beam_beside = true;
     // A step that reaches the memory-4 descent first searches at memory 2, on one thread, for
     // this share of the plain search's nodes; a step that search proves ends there (0: none;
     // docs/design.md 27).
@@ -108,6 +112,8 @@ class BnbPlanner final : public Planner {
   // Whether the last solve's late passes proved its incumbent within Settings::late_gap (a pass
   // with that floor found no better plan).
   bool late_gap_proven() const { return late_gap_proven_; }
+  // Whether the last solve ran the wide memory-2 beam beside its descent (Settings::wide_beam_beside).
+  bool wide_beam_beside_ran() const { return wide_beside_ran_; }
   // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
   // out of subtrees takes the unexplored children of a busy one's shallowest open node).
   std::int64_t shared_subtrees() const { return shared_subtrees_; }
@@ -225,6 +231,7 @@ class BnbPlanner final : public Planner {
   double beams_best_ = -std::numeric_limits<double>::infinity();
   double search_best_ = -std::numeric_limits<double>::infinity();
   bool late_gap_proven_ = false;
+  bool wide_beside_ran_ = false;
 };
 
 }  // namespace eisp
