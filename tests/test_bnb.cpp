@@ -449,6 +449,59 @@ TEST(BnbBound, AMemoryOfFourCreditsNoLevelThePathHadFourMovesBefore) {
   EXPECT_EQ(credited(2, 1, inst.grid.id(2, 1), 1), 0);  // q: at 1 from z, at 1 from p already
 }
 
+// The credit lists (built from offsets per move and slot since 0.4.7) against their definition,
+// cell by cell in row-major order: a move (z, m, s) whose cells are free credits each free cell
+// c within D of z, at its distance d, that is farther than d from every cell the move remembers
+// (the cell it leaves, then the earlier ones its slot names). 60 random grids with blocked
+// cells, D = 1-4, memories 2 and 4.
+TEST(BnbBound, TheCreditListsAreTheirDefinition) {
+  std::mt19937 rng(515);
+  std::int64_t credits = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    test::BuiltInstance b = test::random_built(rng, 3 + trial % 6, 4 + trial % 5, 6);
+    b.t.D = 1 + trial % 4;
+    const PlanRequest request = b.request(b.dag.source());
+    BnbPlanner::Tables t;
+    bnb_bound::build(request, t);
+    ASSERT_TRUE(bnb_bound::lengthen_memory(request, t, 1e6));
+    const Grid& grid = b.t.grid;
+    const int D = b.t.D;
+    for (const int memory : {2, 4}) {
+      const auto& lists = t.credit_lists[memory == 2 ? 0 : 1];
+      const int slots = bnb_bound::slot_count(memory);
+      ASSERT_EQ(lists.first.size(), static_cast<std::size_t>(grid.size()) * 4 * slots + 1);
+      for (CellId z = 0; z < grid.size(); ++z)
+        for (int m = 0; m < 4; ++m)
+          for (int s = 0; s < slots; ++s) {
+            // the remembered cells: y = z less the move, then back along the slot's moves
+            std::vector<Cell> back{
+                {grid.cell(z).row - bnb_bound::kRowStep[m], grid.cell(z).col - bnb_bound::kColStep[m]}};
+            for (int i = 0, code = bnb_bound::slot_code(s); i < bnb_bound::slot_moves(s); ++i, code /= 4)
+              back.push_back(
+                  {back.back().row - bnb_bound::kRowStep[code % 4], back.back().col - bnb_bound::kColStep[code % 4]});
+            const bool exists = grid.free(z) && std::all_of(back.begin(), back.end(), [&](Cell y) {
+                                  return grid.inside(y.row, y.col) && grid.free(grid.id(y.row, y.col));
+                                });
+            std::vector<std::int32_t> expected;
+            for (CellId c = 0; c < grid.size() && exists; ++c) {
+              const auto dist = [&](Cell a) {
+                return std::abs(grid.cell(c).row - a.row) + std::abs(grid.cell(c).col - a.col);
+              };
+              const int d = dist(grid.cell(z));
+              if (grid.free(c) && d <= D && std::all_of(back.begin(), back.end(), [&](Cell y) { return dist(y) > d; }))
+                expected.push_back(static_cast<std::int32_t>(c * (D + 1) + d));
+            }
+            const std::size_t move = (static_cast<std::size_t>(z) * 4 + m) * slots + s;
+            const std::vector<std::int32_t> built(lists.level.begin() + lists.first[move],
+                                                  lists.level.begin() + lists.first[move + 1]);
+            ASSERT_EQ(built, expected) << "trial " << trial << ", memory " << memory << ", move " << move;
+            credits += static_cast<std::int64_t>(expected.size());
+          }
+    }
+  }
+  EXPECT_GT(credits, 10000);
+}
+
 TEST(BnbBound, MemoryFourCreditsBuiltOnAThreadOfTheirOwnAreThoseBuiltInLine) {
   const auto step = first_step(RuntimeCase::with_spare(6, 10));
   PlanRequest request = step->request(600);

@@ -142,8 +142,7 @@ struct MoveCells {
   int row[4], col[4];  // back[0] = y (the cell the move leaves); memory 4 remembers 4
 };
 
-MoveCells move_cells(const Grid& grid, CellId z, int m, int s) {
-  const Cell zc = grid.cell(z);
+MoveCells move_cells(Cell zc, int m, int s) {
   MoveCells mc;
   mc.row[0] = zc.row - kRowStep[m], mc.col[0] = zc.col - kColStep[m];
   const int L = slot_moves(s);
@@ -153,19 +152,28 @@ MoveCells move_cells(const Grid& grid, CellId z, int m, int s) {
   }
   return mc;
 }
+MoveCells move_cells(const Grid& grid, CellId z, int m, int s) {
+  return move_cells(grid.cell(z), m, s);
+}
 
-template <class F>
-void for_each_credit(const Grid& grid, int D, CellId z, int m, int s, F&& f) {
-  const Cell zc = grid.cell(z);
-  const MoveCells mc = move_cells(grid, z, m, s);
-  for_each_within(grid, zc, D, [&](int r, int col) {
-    const CellId c = grid.id(r, col);
-    const int d = std::abs(r - zc.row) + std::abs(col - zc.col);
-    if (grid.blocked(c)) return;
-    bool farther = true;
-    for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
-    if (farther) f(c, d);
-  });
+// A move (z, m, s) credits the free cells c within D of z that are farther from every cell it
+// remembers (y, then p, q, ...) than from z, at their distance d from z. Which offsets from z
+// those are depends on (m, s) only: here in for_each_within's order (rows, then columns), so
+// that the credits of a move are the offsets inside the grid on free cells, in that order.
+struct CreditOffset {
+  int row, col, d;
+};
+std::vector<CreditOffset> credit_offsets(int D, int m, int s) {
+  const MoveCells mc = move_cells(Cell{0, 0}, m, s);
+  std::vector<CreditOffset> offsets;
+  for (int r = -D; r <= D; ++r)
+    for (int col = -(D - std::abs(r)); col <= D - std::abs(r); ++col) {
+      const int d = std::abs(r) + std::abs(col);
+      bool farther = true;
+      for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
+      if (farther) offsets.push_back({r, col, d});
+    }
+  return offsets;
 }
 
 // The free cells within distance D of z.
@@ -227,13 +235,21 @@ bool build_credits(const PlanRequest& request, int slots, BnbPlanner::Tables::Cr
   level.reserve(std::min(kMaxReserved, most * 4 * static_cast<std::size_t>(slots)));
   first.assign(1, 0);
   level.clear();
+  std::vector<std::vector<CreditOffset>> offsets(static_cast<std::size_t>(4 * slots));
+  for (int m = 0; m < 4; ++m)
+    for (int s = 0; s < slots; ++s) offsets[static_cast<std::size_t>(m * slots + s)] = credit_offsets(D, m, s);
   for (CellId z = 0; z < grid.size(); ++z) {
     if (stop.stop_requested() || ((z & 255) == 0 && Clock::now() > deadline)) return false;
+    const Cell zc = grid.cell(z);
     for (int m = 0; m < 4; ++m)
       for (int s = 0; s < slots; ++s) {
         if (grid.free(z) && move_exists(grid, z, m, s))
-          for_each_credit(grid, D, z, m, s,
-                          [&](CellId c, int d) { level.push_back(static_cast<std::int32_t>(c * (D + 1) + d)); });
+          for (const CreditOffset& o : offsets[static_cast<std::size_t>(m * slots + s)]) {
+            const int r = zc.row + o.row, col = zc.col + o.col;
+            if (!grid.inside(r, col)) continue;
+            const CellId c = grid.id(r, col);
+            if (grid.free(c)) level.push_back(static_cast<std::int32_t>(c * (D + 1) + o.d));
+          }
         first.push_back(static_cast<std::int32_t>(level.size()));
       }
   }
