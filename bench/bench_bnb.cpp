@@ -71,6 +71,26 @@ void BM_BnbLagrangianBound(benchmark::State& state) {
 }
 BENCHMARK(BM_BnbLagrangianBound)->Args({10, 20})->Args({20, 30})->Args({32, 30})->Unit(benchmark::kMillisecond);
 
+// A cold step's bound tables at memory 2 (bnb_bound::build) and then at memory 4
+// (lengthen_memory: the memory-4 credit lists, their move gains and a DP), on fresh tables each
+// time, one thread (docs/design.md 36). Args: n, spare.
+void BM_BnbLongMemoryTables(benchmark::State& state) {
+  const auto step = first_step_of(state);
+  eisp::PlanRequest request = step->request(600);
+  request.threads = 1;
+  std::size_t credits = 0;
+  for (auto _ : state) {
+    eisp::BnbPlanner::Tables tables;
+    tables.threads = 1;
+    eisp::bnb_bound::build(request, tables);
+    if (!eisp::bnb_bound::lengthen_memory(request, tables, 4096)) state.SkipWithError("memory 4 does not fit");
+    credits = tables.credit_lists[1].level.size();
+    benchmark::DoNotOptimize(tables.to_go[static_cast<std::size_t>(request.source) * tables.slots]);
+  }
+  state.counters["credits"] = static_cast<double>(credits);
+}
+BENCHMARK(BM_BnbLongMemoryTables)->Args({10, 26})->Args({20, 40})->Args({32, 30})->Unit(benchmark::kMillisecond);
+
 // One DP solve of the bound (the tables rebuilt for the multipliers, as each iteration of the
 // subgradient descent does) at memory 2 or 4, on one thread, in the search's double tables or
 // (trial 1) the descent's float ones (docs/design.md 29). Args: n, spare, memory, trial.
