@@ -19,7 +19,8 @@ cmake --build build-asan --target "${targets[@]}" -j"$(nproc)"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # Tests of targets not built here are registered as *_NOT_BUILT placeholders: skip those. The
-# time-limit property tests (a step's own clock against its slack) and the late-gap test (which
-# needs steps that reach their last quarter unproven and are proven within the gap there) run in
-# the Release suite only: the sanitizers slow every node, not the clock.
+# time-limit property tests (a step's own clock against its slack), the late-gap test (which
+# needs steps that reach their last quarter unproven and are proven within the gap there) and the
+# wide-beam test (which needs the descent to outlast the beam beside it) run in the Release suite
+# only: the sanitizers slow every node, not the clock.
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds|LateGap|WideBeamBeside"

@@ -35,14 +35,19 @@ void build_terms(const PlanRequest& request, BnbPlanner::Tables& t) {
   t.state.current.assign(static_cast<std::size_t>(grid.size()), 0.0);
 }
 
-// f(row, col) for the cells of the grid within distance k of cell `centre`.
+// f(row, col) for the cells of a rows x cols box within distance k of cell `centre`, by rows,
+// then columns.
+template <class F>
+void for_each_within(int rows, int cols, Cell centre, int k, F&& f) {
+  for (int r = std::max(0, centre.row - k); r <= std::min(rows - 1, centre.row + k); ++r) {
+    const int span = k - std::abs(r - centre.row);
+    for (int col = std::max(0, centre.col - span); col <= std::min(cols - 1, centre.col + span); ++col) f(r, col);
+  }
+}
+// The same for the cells of the grid.
 template <class F>
 void for_each_within(const Grid& grid, Cell centre, int k, F&& f) {
-  for (int r = std::max(0, centre.row - k); r <= std::min(grid.rows() - 1, centre.row + k); ++r) {
-    const int span = k - std::abs(r - centre.row);
-    for (int col = std::max(0, centre.col - span); col <= std::min(grid.cols() - 1, centre.col + span); ++col)
-      f(r, col);
-  }
+  for_each_within(grid.rows(), grid.cols(), centre, k, std::forward<F>(f));
 }
 
 // need_k(x) = min over y within distance k of c of |x - y|_1 + to_goal(y), for k = 0..D, into
@@ -158,21 +163,22 @@ MoveCells move_cells(const Grid& grid, CellId z, int m, int s) {
 
 // A move (z, m, s) credits the free cells c within D of z that are farther from every cell it
 // remembers (y, then p, q, ...) than from z, at their distance d from z. Which offsets from z
-// those are depends on (m, s) only: here in for_each_within's order (rows, then columns), so
-// that the credits of a move are the offsets inside the grid on free cells, in that order.
+// those are depends on (m, s) only: here in for_each_within's order (rows, then columns; the
+// cells within D of the centre of a box of side 2D + 1, none clipped), so that the credits of a
+// move are the offsets inside the grid on free cells, in that order.
 struct CreditOffset {
   int row, col, d;
 };
 std::vector<CreditOffset> credit_offsets(int D, int m, int s) {
   const MoveCells mc = move_cells(Cell{0, 0}, m, s);
   std::vector<CreditOffset> offsets;
-  for (int r = -D; r <= D; ++r)
-    for (int col = -(D - std::abs(r)); col <= D - std::abs(r); ++col) {
-      const int d = std::abs(r) + std::abs(col);
-      bool farther = true;
-      for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
-      if (farther) offsets.push_back({r, col, d});
-    }
+  for_each_within(2 * D + 1, 2 * D + 1, Cell{D, D}, D, [&](int r, int col) {
+    r -= D, col -= D;
+    const int d = std::abs(r) + std::abs(col);
+    bool farther = true;
+    for (int i = 0; i < mc.back && farther; ++i) farther = std::abs(r - mc.row[i]) + std::abs(col - mc.col[i]) > d;
+    if (farther) offsets.push_back({r, col, d});
+  });
   return offsets;
 }
 

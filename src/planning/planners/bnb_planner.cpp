@@ -1591,6 +1591,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
         two_beams && tables_.threads > 1 && !bnb_bound::parallel_dp(request, tables_, bnb_bound::slot_count(4));
     int beam_threads = tables_.threads;
     const auto beam = [&](std::size_t width) {
+      if (search.stopped) return;  // (a limit ended the step: no beam starts after it)
       ParallelPasses parallel(search, workers_, beam_threads, request.source, J0);
       const std::int64_t before = search.nodes;
       beams_best_ = std::max(beams_best_, parallel.beam(width));
@@ -1632,8 +1633,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     };
     // With early beams, the first of them (4x as wide) runs at memory 2 beside the descent too,
     // when the descent is still running after the first beam (Settings::wide_beam_beside). It
-    // then stands for the early beams at memory 4 after the descent (docs/design.md 35).
-    bool wide_beside = false;
+    // then stands for the early beams at memory 4 after the descent (docs/design.md 35;
+    // wide_beside_ran_).
     if (beside) {
       bnb_bound::lend_descent(request, tables_, descent_);
       std::exception_ptr error;
@@ -1650,7 +1651,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       held_beam(width);
       if (settings_.early_beams && settings_.wide_beam_beside && !search.stopped &&
           !descended.load(std::memory_order_acquire)) {
-        wide_beside = wide_beside_ran_ = true;
+        wide_beside_ran_ = true;
         held_beam(4 * width);
       }
       descent.join();
@@ -1671,8 +1672,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     // when the incumbent is already within the gap tolerance, or a limit stopped the beams before.
     const bool within = search.stop_within_gap(upper);
     std::size_t next_width = 4 * width;
-    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within && !search.stopped) beam(width);
-    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped && !wide_beside) {
+    if (tables_.horizon == 0 && (!two_beams || lengthened) && !within) beam(width);
+    if (settings_.early_beams && tables_.horizon == 0 && !search.stopped && !wide_beside_ran_) {
       const auto now = Clock::now();
       next_width =
           widening_beams(search, request.source, beam, std::min(deadline, now + (now - start)), next_width, true);

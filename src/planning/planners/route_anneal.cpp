@@ -150,8 +150,8 @@ AnnealResult anneal_route(const PlanRequest& request, const Coverage& coverage, 
     const std::ptrdiff_t kept = change(moves, changed, rng);
     if (kept < 0) continue;
     const auto first = static_cast<std::size_t>(kept) + 1;  // the walks' first cells in common
-    trial_cells.assign(cells.begin(), cells.begin() + kept + 1);
-    trial_energies.assign(energies.begin(), energies.begin() + kept + 1);
+    trial_cells.assign(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(first));
+    trial_energies.assign(energies.begin(), energies.begin() + static_cast<std::ptrdiff_t>(first));
     if (!route.walk(changed, static_cast<std::size_t>(kept), trial_cells, trial_energies)) continue;
     ++best.evaluations;
     // The walks differ between their first `first` cells and the last cells they share.
