@@ -23,4 +23,4 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 # needs steps that reach their last quarter unproven and are proven within the gap there) and the
 # wide-beam test (which needs the descent to outlast the beam beside it) run in the Release suite
 # only: the sanitizers slow every node, not the clock.
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds|LateGap|WideBeamBeside"
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "_NOT_BUILT|replay_browser|slurm_cluster|TimeLimitHolds|LateGap|LateDescent|WideBeamBeside"

@@ -196,6 +196,19 @@ TEST(Bnb, AGapToleranceEndsAHardStepOnceItsPlanIsProvenWithinIt) {
   }
 }
 
+// A hard first step, its request on one thread, and what a planner with no limit that matters
+// (60 s) returns for it: the optimum, for the tests that cut the step short.
+struct SolvedStep {
+  explicit SolvedStep(const RuntimeCase& c) : step(first_step(c)), request(step->request(60)) {
+    request.threads = 1;
+    BnbPlanner planner;
+    exact = planner.solve(request);
+  }
+  std::unique_ptr<FirstStep> step;
+  PlanRequest request;
+  PlanResult exact;
+};
+
 TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
   // Hard first steps cut short at their limit: with a late gap their last passes first search
   // above the floor that proves the incumbent within it. Every bound is at least the optimum (of
@@ -205,11 +218,9 @@ TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
   int proven = 0, cut = 0;
   for (const RuntimeCase c : {RuntimeCase::with_spare(10, 24), RuntimeCase::with_spare(10, 26),
                               RuntimeCase::with_spare(20, 36), RuntimeCase::with_spare(20, 44)}) {
-    const auto step = first_step(c);
-    PlanRequest req = step->request(60);
-    req.threads = 1;
-    BnbPlanner exact_planner;
-    const PlanResult exact = exact_planner.solve(req);
+    const SolvedStep solved(c);
+    const PlanRequest& req = solved.request;
+    const PlanResult& exact = solved.exact;
     ASSERT_EQ(exact.status, PlanStatus::optimal) << c.label();
     for (const double limit : {0.02, 0.05, 0.1, 0.2})
       for (const double late_gap : {0.0005, 0.001, 0.003}) {
@@ -232,6 +243,50 @@ TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
   RecordProperty("cut_short", cut);
   RecordProperty("late_gap_proven", proven);
   EXPECT_GT(proven, 0);
+}
+
+TEST(Bnb, TheLateDescentLowersTheBoundItStartsFromAndKeepsItAdmissible) {
+  // Hard first steps cut short at their limit, on 1 and 2 threads: a step not proven by 3/4 of
+  // its limit goes on with the descent there (Settings::late_descent_share). Every bound is at
+  // least the optimum (of a planner with no limit) and every J at most it; the root's bound after
+  // the late descent is at most the one before, at least the optimum, and at least the step's
+  // bound; with a share of 0 it never runs. The limits put some steps' last quarter after their
+  // first descent, and the late descent lowers some of their bounds.
+  int ran = 0, lowered = 0;
+  for (const RuntimeCase c :
+       {RuntimeCase::with_spare(10, 24), RuntimeCase::with_spare(10, 26), RuntimeCase::with_spare(20, 36)}) {
+    const SolvedStep solved(c);
+    const PlanRequest& req = solved.request;
+    const PlanResult& exact = solved.exact;
+    ASSERT_EQ(exact.status, PlanStatus::optimal) << c.label();
+    for (const double limit : {0.02, 0.05, 0.1, 0.2})
+      for (const int threads : {1, 2})
+        for (const double share : {0.0, 0.125, 0.25}) {
+          SCOPED_TRACE(c.label() + " spare " + std::to_string(c.spare()) + ", limit " + std::to_string(limit) + " s, " +
+                       std::to_string(threads) + " threads, share " + std::to_string(share));
+          BnbPlanner bnb({.late_descent_share = share});
+          PlanRequest cut_short = req;
+          cut_short.time_limit_s = limit;
+          cut_short.threads = threads;
+          const PlanResult r = bnb.solve(cut_short);
+          test::expect_valid_plan(cut_short, r);
+          EXPECT_GE(r.bound, exact.objective - 1e-9);
+          EXPECT_LE(r.objective, exact.objective + 1e-9);
+          const BnbPlanner::LateDescent& late = bnb.late_descent();
+          if (share == 0) {
+            EXPECT_EQ(late.rounds, 0);
+          }
+          if (late.rounds == 0) continue;
+          ++ran;
+          EXPECT_LE(late.after, late.before + 1e-9);
+          EXPECT_GE(late.after, exact.objective - 1e-9);
+          EXPECT_LE(r.bound, late.after + 1e-9);  // the step's bound is the lowered one, or lower
+          lowered += late.after < late.before - 1e-9;
+        }
+  }
+  RecordProperty("late_descents", ran);
+  RecordProperty("late_descents_lowered", lowered);
+  EXPECT_GT(lowered, 0);
 }
 
 TEST(Bnb, AWarmStartIsKeptWithNoNodesAtAll) {

@@ -1403,6 +1403,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   tables_.threads = threads_of(request);
   beams_best_ = search_best_ = kNegInf;
   late_gap_proven_ = wide_beside_ran_ = false;
+  late_descent_ = {};
   beams_nodes_ = shared_subtrees_ = 0;
   last_pick_ = Pick::none;
   const bool built = bnb_bound::build(request, tables_, deadline);
@@ -1539,6 +1540,32 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.stopped = true;  // the plain search did not end: its open bound stays
   }
   if (parallel_plain && !search.stopped) pick();
+  // The late descent (Settings::late_descent_share; docs/design.md 37): rounds of the descent on
+  // the search's tables, from their multipliers, each from its first step factor again, while a
+  // round lowers the root's bound; its plans are offered as it finds them. The search's running
+  // sums are then counted afresh, and `upper` takes the new root bound.
+  const auto late_descent = [&] {
+    const double share = std::clamp(settings_.late_descent_share, 0.0, 1.0);
+    if (!(share > 0) || search.stopped) return;
+    const auto until =
+        std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>((deadline - start) * share));
+    const auto offer = [&](std::span<const ProductNode> plan) {
+      search.offer_from_root(plan);
+      return search.best - J0;
+    };
+    late_descent_.before = late_descent_.after = search.bound(request.source, kNoSlot, J0);
+    double root = bnb_bound::root_bound(request, tables_);
+    while (Clock::now() < until) {
+      const double lowered = bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations,
+                                                until, offer, {}, settings_.long_memory_theta, deadline);
+      ++late_descent_.rounds;
+      if (!(lowered < root)) break;
+      root = lowered;
+    }
+    search.recount(request.rewards);
+    late_descent_.after = search.bound(request.source, kNoSlot, J0);
+    upper = std::min(upper, late_descent_.after);
+  };
   // The second stage (when the plain search ends at its node limit): the Lagrangian bound, a
   // search at memory 2, then the memory-4 descent, beams and the search again.
   const auto second_stage = [&] {
@@ -1685,13 +1712,15 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     run_passes(widen ? start + (deadline - start) / 2 : deadline, tables_.threads, true);
     if (widen && search.stopped && search.status == PlanStatus::time_limit && Clock::now() < deadline) {
       // Simulated annealing over the incumbent's route and widening beams until 5/8 of the limit,
-      // then the window search until 3/4, then the passes (first to within late_gap).
+      // then the window search until 3/4, the late descent, then the passes (first to within
+      // late_gap).
       const auto beams_until = start + (deadline - start) * 5 / 8;
       anneal(
           std::min(beams_until, Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                    (deadline - start) * std::clamp(settings_.anneal_share, 0.0, 1.0))));
       widening_beams(search, request.source, beam, beams_until, next_width);
       window_search(start + (deadline - start) * 3 / 4);
+      late_descent();
       search.open_bound = upper;  // the floors the passes proved are in upper
       if (!search.stopped) {
         search.resume();

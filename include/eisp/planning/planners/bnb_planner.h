@@ -96,6 +96,13 @@ class BnbPlanner final : public Planner {
     // finds none proves it within that gap (bound - J <= late_gap x bound), then go on to prove
     // it optimal (docs/design.md 34). 0: the passes as before 3/4. Clamped to [0, 0.5].
     double late_gap = 0.001;
+    // A step not proven by 3/4 of its limit, with the Lagrangian stage's tables: the descent goes
+    // on from its best multipliers for at most this share of the limit, before the late passes,
+    // in rounds of long_memory_iterations DP solves, each from a first step factor of
+    // long_memory_theta again, while a round lowers the bound (docs/design.md 37). The first
+    // descent stalls well above what its multipliers can reach: on the 10x10 spare-30 first step
+    // at 1 s the gap falls from 0.628% to 0.252% (eisp bench --large). 0: none.
+    double late_descent_share = 0.125;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -112,6 +119,14 @@ class BnbPlanner final : public Planner {
   // Whether the last solve's late passes proved its incumbent within Settings::late_gap (a pass
   // with that floor found no better plan).
   bool late_gap_proven() const { return late_gap_proven_; }
+  // What the last solve's late descent did (Settings::late_descent_share): its rounds (0: it did
+  // not run), and the step's bound on J from the root's tables before and after it.
+  struct LateDescent {
+    int rounds = 0;
+    double before = 0;
+    double after = 0;
+  };
+  const LateDescent& late_descent() const { return late_descent_; }
   // Whether the last solve ran the wide memory-2 beam beside its descent (Settings::wide_beam_beside).
   bool wide_beam_beside_ran() const { return wide_beside_ran_; }
   // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
@@ -232,6 +247,7 @@ class BnbPlanner final : public Planner {
   double search_best_ = -std::numeric_limits<double>::infinity();
   bool late_gap_proven_ = false;
   bool wide_beside_ran_ = false;
+  LateDescent late_descent_;
 };
 
 }  // namespace eisp
