@@ -389,11 +389,13 @@ void memory_row(const RuntimeCase& c, double limit) {
   std::fflush(stdout);
 }
 
-// One hard first step on one thread, with the widening beams and without, in the same run.
+// One hard first step on one thread: the default, without the window search, without the
+// widening phase and without the late descent, in the same run.
 void incumbent_row(const RuntimeCase& c, double limit) {
   const auto step = first_step(c);
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
-  const BnbPlanner::Settings settings[] = {{}, {.window_moves = 0}, {.widening_beams = false}};
+  const BnbPlanner::Settings settings[] = {
+      {}, {.window_moves = 0}, {.widening_beams = false}, {.late_descent_share = 0}};
   for (const BnbPlanner::Settings& setting : settings) {
     const PlanResult r = one_thread(step, setting, limit);
     std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * r.relative_gap(),
@@ -414,10 +416,11 @@ std::vector<RuntimeCase> spare_cases(bool quick, std::initializer_list<std::pair
 // The incumbent and relaxation settings of bnb, each against the default in the same run.
 void bench_settings(const BenchArgs& args) {
   std::printf(
-      "## Incumbents: hard first steps on one thread (limit 1 s): the default, without the window search, and "
-      "without the widening phase (its beams and the window search)\n\n"
+      "## Incumbents: hard first steps on one thread (limit 1 s): the default, without the window search, "
+      "without the widening phase (its beams and the window search), and without the late descent\n\n"
       "| grid | spare | J | bound | gap | status | J no window | bound | gap | status | J no widening | bound | gap | "
-      "status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "status | J no late descent | bound | gap | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& c : spare_cases(args.quick, {{10, 28}, {10, 30}, {20, 40}, {20, 50}})) incumbent_row(c, 1.0);
   std::printf(
       "\n## Relaxation: hard first steps on one thread, credits of memory 4 (default) and 2 (limit 10 s)\n\n"
@@ -555,11 +558,12 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
-    // The default drives the mission; the window search, the annealing and the late gap are
-    // measured on its states.
+    // The default drives the mission; the window search, the annealing, the late gap and the
+    // late descent are measured on its states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
-    BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0}), no_late({.late_gap = 0});
-    Planner* const others[] = {&no_window, &no_anneal, &no_late};
+    BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0}), no_late({.late_gap = 0}),
+        no_late_descent({.late_descent_share = 0});
+    Planner* const others[] = {&no_window, &no_anneal, &no_late, &no_late_descent};
     StepStats without[std::size(others)];
     print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, others, without));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
@@ -567,6 +571,7 @@ void bench_large(const BenchArgs& args) {
     print_mission("32x32 E=128 8 targets", "bnb, no window search, on the states of bnb", 1, without[0]);
     print_mission("32x32 E=128 8 targets", "bnb, no annealing, on the states of bnb", 1, without[1]);
     print_mission("32x32 E=128 8 targets", "bnb, no late gap, on the states of bnb", 1, without[2]);
+    print_mission("32x32 E=128 8 targets", "bnb, no late descent, on the states of bnb", 1, without[3]);
     Scenario s32_gap = s32;  // a mission of its own: its steps end once within 0.1% (docs/design.md 25)
     s32_gap.planner.gap_tolerance = 1e-3;
     BnbPlanner gap_default, gap_no_anneal({.anneal_share = 0});
