@@ -1546,7 +1546,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   // sums are then counted afresh, and `upper` takes the new root bound.
   const auto late_descent = [&] {
     const double share = std::clamp(settings_.late_descent_share, 0.0, 1.0);
-    if (!(share > 0) || search.stopped) return;
+    if (!(share > 0) || settings_.late_descent_solves < 1 || search.stopped) return;
     const auto until =
         std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>((deadline - start) * share));
     const auto offer = [&](std::span<const ProductNode> plan) {
@@ -1556,7 +1556,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     late_descent_.before = late_descent_.after = search.bound(request.source, kNoSlot, J0);
     double root = bnb_bound::root_bound(request, tables_);
     while (Clock::now() < until) {
-      const double lowered = bnb_bound::tighten(request, tables_, search.best - J0, settings_.long_memory_iterations,
+      const double lowered = bnb_bound::tighten(request, tables_, search.best - J0, settings_.late_descent_solves,
                                                 until, offer, {}, settings_.long_memory_theta, deadline);
       ++late_descent_.rounds;
       if (!(lowered < root)) break;

@@ -98,11 +98,11 @@ class BnbPlanner final : public Planner {
     double late_gap = 0.001;
     // A step not proven by 3/4 of its limit, with the Lagrangian stage's tables: the descent goes
     // on from its best multipliers for at most this share of the limit, before the late passes,
-    // in rounds of long_memory_iterations DP solves, each from a first step factor of
+    // in rounds of at most late_descent_solves DP solves, each from a first step factor of
     // long_memory_theta again, while a round lowers the bound (docs/design.md 37). The first
-    // descent stalls well above what its multipliers can reach: on the 10x10 spare-30 first step
-    // at 1 s the gap falls from 0.628% to 0.252% (eisp bench --large). 0: none.
+    // descent stalls well above what its multipliers can reach. 0: none.
     double late_descent_share = 0.125;
+    int late_descent_solves = 25;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
