@@ -214,7 +214,9 @@ TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
   // above the floor that proves the incumbent within it. Every bound is at least the optimum (of
   // a planner with no limit) and every J at most it; a step whose late floor was proven is
   // within the late gap. The limits put some steps' last quarter after their descent and beams
-  // (the late passes), and some of those steps are proven within the gap there.
+  // (the late passes), and some of those steps are proven within the gap there. The late descent
+  // is off: it would take an eighth of the limit from those passes (its own test is below, with
+  // the late gap on).
   int proven = 0, cut = 0;
   for (const RuntimeCase c : {RuntimeCase::with_spare(10, 24), RuntimeCase::with_spare(10, 26),
                               RuntimeCase::with_spare(20, 36), RuntimeCase::with_spare(20, 44)}) {
@@ -226,7 +228,7 @@ TEST(Bnb, LateGapFloorsProveBoundsThatHold) {
       for (const double late_gap : {0.0005, 0.001, 0.003}) {
         SCOPED_TRACE(c.label() + " spare " + std::to_string(c.spare()) + ", limit " + std::to_string(limit) +
                      " s, late gap " + std::to_string(late_gap));
-        BnbPlanner bnb({.late_gap = late_gap});
+        BnbPlanner bnb({.late_gap = late_gap, .late_descent_share = 0});
         PlanRequest cut_short = req;
         cut_short.time_limit_s = limit;
         const PlanResult r = bnb.solve(cut_short);
