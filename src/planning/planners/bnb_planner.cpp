@@ -1540,32 +1540,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     search.stopped = true;  // the plain search did not end: its open bound stays
   }
   if (parallel_plain && !search.stopped) pick();
-  // The late descent (Settings::late_descent_share; docs/design.md 37): rounds of the descent on
-  // the search's tables, from their multipliers, each from its first step factor again, while a
-  // round lowers the root's bound; its plans are offered as it finds them. The search's running
-  // sums are then counted afresh, and `upper` takes the new root bound.
-  const auto late_descent = [&] {
-    const double share = std::clamp(settings_.late_descent_share, 0.0, 1.0);
-    if (!(share > 0) || settings_.late_descent_solves < 1 || search.stopped) return;
-    const auto until =
-        std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>((deadline - start) * share));
-    const auto offer = [&](std::span<const ProductNode> plan) {
-      search.offer_from_root(plan);
-      return search.best - J0;
-    };
-    late_descent_.before = late_descent_.after = search.bound(request.source, kNoSlot, J0);
-    double root = bnb_bound::root_bound(request, tables_);
-    while (Clock::now() < until) {
-      const double lowered = bnb_bound::tighten(request, tables_, search.best - J0, settings_.late_descent_solves,
-                                                until, offer, {}, settings_.long_memory_theta, deadline);
-      ++late_descent_.rounds;
-      if (!(lowered < root)) break;
-      root = lowered;
-    }
-    search.recount(request.rewards);
-    late_descent_.after = search.bound(request.source, kNoSlot, J0);
-    upper = std::min(upper, late_descent_.after);
-  };
   // The second stage (when the plain search ends at its node limit): the Lagrangian bound, a
   // search at memory 2, then the memory-4 descent, beams and the search again.
   const auto second_stage = [&] {
@@ -1574,6 +1548,28 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
     const auto offer = [&](std::span<const ProductNode> plan) {
       search.offer_from_root(plan);
       return search.best - J0;
+    };
+    // The late descent (Settings::late_descent_share; docs/design.md 37): rounds of the descent on
+    // the search's tables, from their multipliers, each from its first step factor again, while a
+    // round lowers the root's bound; its plans are offered as it finds them. The search's running
+    // sums are then counted afresh, and `upper` takes the new root bound.
+    const auto late_descent = [&] {
+      const double share = std::clamp(settings_.late_descent_share, 0.0, 1.0);
+      if (!(share > 0) || settings_.late_descent_solves < 1 || search.stopped) return;
+      const auto until =
+          std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>((deadline - start) * share));
+      late_descent_.before = search.bound(request.source, kNoSlot, J0);
+      double root = bnb_bound::root_bound(request, tables_);
+      while (Clock::now() < until) {
+        const double lowered = bnb_bound::tighten(request, tables_, search.best - J0, settings_.late_descent_solves,
+                                                  until, offer, {}, settings_.long_memory_theta, deadline);
+        ++late_descent_.rounds;
+        if (!(lowered < root)) break;
+        root = lowered;
+      }
+      search.recount(request.rewards);
+      late_descent_.after = search.bound(request.source, kNoSlot, J0);
+      upper = std::min(upper, late_descent_.after);
     };
     search.progress_nodes = std::numeric_limits<std::int64_t>::max();
     prepare_long_credits();  // (the descent at memory 2 reads none of the lists)
