@@ -414,6 +414,85 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) {
   expect_any_multipliers_bound_every_plan(true);
 }
 
+// A 12x12 world whose cells are worth 0.01 but for `high` of them, at random, each worth more
+// than 1.5x that (0.5 + 0.01 i, all different); start and goal in the first row, 5 moves apart.
+struct ManyHighCells {
+  test::TinyInstance t;
+  ProductDag dag;
+  std::vector<CellId> high;  // by reward, the largest first
+  ManyHighCells(std::mt19937& rng, int count, int spare, int D) {
+    t.grid = Grid(12, 12);
+    t.start = 0, t.goal = 5;
+    t.energy = 5 + spare;
+    t.D = D;
+    t.rewards.assign(144, 0.01);
+    std::vector<CellId> cells(144);
+    for (CellId c = 0; c < 144; ++c) cells[c] = c;
+    std::shuffle(cells.begin(), cells.end(), rng);
+    high.assign(cells.begin(), cells.begin() + count);
+    for (int i = 0; i < count; ++i) t.rewards[high[i]] = 0.5 + 0.01 * (count - i);
+    dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+  }
+  PlanRequest request(double time_limit = 60, std::int64_t node_limit = INT64_MAX) const {
+    return PlanRequest{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, time_limit, node_limit, {}};
+  }
+};
+
+TEST(BnbBound, TheHighCellsAreEveryRewardWellAboveTheCommonOneUpToTheirMaximum) {
+  std::mt19937 rng(23);
+  for (const int count : {60, 140}) {
+    for (const std::size_t max_high : {std::size_t{0}, std::size_t{48}, std::size_t{128}}) {
+      SCOPED_TRACE(std::to_string(count) + " high-reward cells, at most " + std::to_string(max_high));
+      const ManyHighCells w(rng, count, 4, 2);
+      BnbPlanner::Tables t;
+      t.max_high = max_high;
+      ASSERT_TRUE(bnb_bound::build(w.request(), t));
+      const std::size_t kept = std::min<std::size_t>(count, max_high);
+      ASSERT_EQ(t.high_cells.size(), kept);
+      // the largest rewards: exactly the first `kept` of w.high
+      std::vector<CellId> got(t.high_cells.begin(), t.high_cells.end()), want(w.high.begin(), w.high.begin() + kept);
+      std::sort(got.begin(), got.end());
+      std::sort(want.begin(), want.end());
+      EXPECT_EQ(got, want);
+      for (CellId c = 0; c < 144; ++c)
+        EXPECT_EQ(t.high_index[c] >= 0, std::binary_search(want.begin(), want.end(), c)) << "cell " << c;
+    }
+  }
+}
+
+TEST(Bnb, WithManyHighCellsItsOptimaAndStoppedBoundsAreBruteForces) {
+  // More high-reward cells than the 48 of earlier versions: each maximum, the Lagrangian stage
+  // from the start (where the high cells' multipliers and reach matter most), 1 and 2 threads.
+  std::mt19937 rng(29);
+  BruteForcePlanner brute;
+  int stopped = 0;
+  for (int i = 0; i < 24; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const ManyHighCells w(rng, 60 + i % 3 * 30, 2 + i % 3, 1 + i % 2);
+    const double best = brute.solve(w.request()).objective;
+    for (const int max_high : {48, 128}) {
+      BnbPlanner bnb({.warmup_nodes = 0, .warmup_per_edge = 0, .max_high_cells = max_high});
+      for (const int threads : {1, 2}) {
+        SCOPED_TRACE("at most " + std::to_string(max_high) + " high cells, " + std::to_string(threads) + " threads");
+        PlanRequest request = w.request();
+        request.threads = threads;
+        const PlanResult r = bnb.solve(request);
+        test::expect_valid_plan(request, r);
+        EXPECT_EQ(r.status, PlanStatus::optimal);
+        EXPECT_NEAR(r.objective, best, 1e-6);
+        PlanRequest limited = w.request(60, 1 + i % 5);
+        limited.threads = threads;
+        const PlanResult s = bnb.solve(limited);
+        test::expect_valid_plan(limited, s);
+        EXPECT_GE(s.bound, best - 1e-9);
+        EXPECT_LE(s.objective, best + 1e-9);
+        stopped += s.status == PlanStatus::node_limit;
+      }
+    }
+  }
+  EXPECT_GT(stopped, 40);
+}
+
 TEST(BnbBound, AMemoryFourDescentOnLentTablesIsTheOneInPlace) {
   // The descent beside the beams (lend_descent, then lengthen_memory and tighten on the lent
   // tables, then take_descent) ends with the multipliers, bound and DP table of the same descent

@@ -536,8 +536,9 @@ void bench_large(const BenchArgs& args) {
   const int steps = args.quick ? 5 : args.large_steps;
   // The time-limit check: every step's solve_ms <= 1.1 x limit + 5 ms (SPEC §6, time_limit_s).
   const Scenario huge = generate_scenario({200, 200, 800, 6}, 1);
-  BnbPlanner huge_default, huge_no_window({.window_moves = 0}), huge_no_anneal({.anneal_share = 0});
-  Planner* const huge_others[] = {&huge_no_window, &huge_no_anneal};
+  BnbPlanner huge_default, huge_no_window({.window_moves = 0}), huge_no_anneal({.anneal_share = 0}),
+      huge_48_high({.max_high_cells = 48});
+  Planner* const huge_others[] = {&huge_no_window, &huge_no_anneal, &huge_48_high};
   StepStats huge_without[std::size(huge_others)];
   const StepStats h = mission_steps(huge, huge_default, 0.5, 0, steps, huge_others, huge_without);
   const StepStats& hn = huge_without[0];
@@ -545,6 +546,8 @@ void bench_large(const BenchArgs& args) {
   print_mission("200x200 E=800 6 targets (first steps)", "bnb, no window search, on the states of bnb", 0.5, hn);
   print_mission("200x200 E=800 6 targets (first steps)", "bnb, no annealing, on the states of bnb", 0.5,
                 huge_without[1]);
+  print_mission("200x200 E=800 6 targets (first steps)", "bnb, at most 48 high cells, on the states of bnb", 0.5,
+                huge_without[2]);
   const StepStats hm = mission_steps(huge, "milp", 0.5, 0, std::min(steps, 5));
   print_mission("200x200 E=800 6 targets (first steps)", "milp", 0.5, hm);
   // A world whose MILP is built in time and that CBC cannot solve within its limit: the step's
@@ -558,12 +561,12 @@ void bench_large(const BenchArgs& args) {
     BnbPlanner plain_on_one({.parallel_plain_edges = std::numeric_limits<double>::infinity()});
     print_mission("24x24 E=96 6 targets", "bnb, plain search on one thread", 10,
                   mission_steps(s24, plain_on_one, 10, 0, 0));
-    // The default drives the mission; the window search, the annealing, the late gap and the
-    // late descent are measured on its states.
+    // The default drives the mission; the window search, the annealing, the late gap, the late
+    // descent and the number of high cells are measured on its states.
     const Scenario s32 = generate_scenario({32, 32, 128, 8}, 1);
     BnbPlanner by_default, no_window({.window_moves = 0}), no_anneal({.anneal_share = 0}), no_late({.late_gap = 0}),
-        no_late_descent({.late_descent_share = 0});
-    Planner* const others[] = {&no_window, &no_anneal, &no_late, &no_late_descent};
+        no_late_descent({.late_descent_share = 0}), at_most_48_high({.max_high_cells = 48});
+    Planner* const others[] = {&no_window, &no_anneal, &no_late, &no_late_descent, &at_most_48_high};
     StepStats without[std::size(others)];
     print_mission("32x32 E=128 8 targets", "bnb", 1, mission_steps(s32, by_default, 1, 0, 0, others, without));
     BnbPlanner memory2({.credit_memory = 2});  // the relaxation's effect at 1 s per step
@@ -572,6 +575,7 @@ void bench_large(const BenchArgs& args) {
     print_mission("32x32 E=128 8 targets", "bnb, no annealing, on the states of bnb", 1, without[1]);
     print_mission("32x32 E=128 8 targets", "bnb, no late gap, on the states of bnb", 1, without[2]);
     print_mission("32x32 E=128 8 targets", "bnb, no late descent, on the states of bnb", 1, without[3]);
+    print_mission("32x32 E=128 8 targets", "bnb, at most 48 high cells, on the states of bnb", 1, without[4]);
     Scenario s32_gap = s32;  // a mission of its own: its steps end once within 0.1% (docs/design.md 25)
     s32_gap.planner.gap_tolerance = 1e-3;
     BnbPlanner gap_default, gap_no_anneal({.anneal_share = 0});
@@ -580,8 +584,8 @@ void bench_large(const BenchArgs& args) {
                   mission_steps(s32_gap, gap_default, 1, 0, 0, &gap_no_anneal, &gap_without));
     print_mission("32x32 E=128 8 targets", "bnb, gap tolerance 0.001, no annealing, on its states", 1, gap_without);
   }
-  const double worst =
-      std::max({h.max_ms, hn.max_ms, huge_without[1].max_ms, hm.max_ms, horizon_rows(huge, args.quick ? 3 : 20)});
+  const double worst = std::max({h.max_ms, hn.max_ms, huge_without[1].max_ms, huge_without[2].max_ms, hm.max_ms,
+                                 horizon_rows(huge, args.quick ? 3 : 20)});
   std::printf("\nTime-limit check (200x200, 0.5 s): slowest step %.1f ms against 1.1 x 500 + 5 = 555 ms: %s\n", worst,
               worst <= 555 ? "holds" : "EXCEEDED");
   std::printf("Time-limit check (100x100, milp, 2 s): slowest step %.1f ms against 1.1 x 2000 + 5 = 2205 ms: %s\n\n",

@@ -82,12 +82,15 @@ void high_need_of(const Grid& grid, const std::vector<int>& to_goal, std::size_t
 }
 
 // Picks the high-reward cells (well above the most common reward, which is the unobserved cells'
-// one; all cells with R > 0 when there are at most kMaxHigh of them and they are a small part of
-// the grid, e.g. when unobserved cells are worth 0): the DP could collect them again after every loop, so their
-// multipliers start at 1 (the bound then counts their capacity, not their credits), and the search counts their shares
-// only while a cell within D of them is still reachable with the energy left (high_need).
+// one; all cells with R > 0 when there are at most kFew of them and they are a small part of
+// the grid, e.g. when unobserved cells are worth 0), at most t.max_high of them, those with the
+// largest rewards: the DP could collect them again after every loop, so their multipliers start
+// at 1 (the bound then counts their capacity, not their credits), and the search counts their
+// shares only while a cell within D of them is still reachable with the energy left (high_need).
+// Those left out are DP cells, their multipliers from 0: as the grid's observed part grows, they
+// are the likely targets (docs/design.md 38).
 bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
-  constexpr std::size_t kMaxHigh = 48;
+  constexpr std::size_t kFew = 48;
   const Grid& grid = *request.grid;
   const ProductDag& dag = *request.dag;
   const int D = t.D, cells = grid.size();
@@ -102,14 +105,14 @@ bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_p
   }
   // Few rewarding cells on a large grid (unobserved cells worth 0): all of them. On a small grid
   // where most cells reward, the DP stays cheaper (measured: 4x slower Table II steps otherwise).
-  const bool few = positive.size() <= kMaxHigh && 4 * positive.size() <= static_cast<std::size_t>(grid.free_count());
+  const bool few = positive.size() <= kFew && 4 * positive.size() <= static_cast<std::size_t>(grid.free_count());
   t.high_cells.clear();
   for (CellId c = 0; c < cells; ++c)
     if (grid.free(c) && request.rewards[c] > 0 && (few || request.rewards[c] > 1.5 * mode)) t.high_cells.push_back(c);
-  if (t.high_cells.size() > kMaxHigh) {
-    std::nth_element(t.high_cells.begin(), t.high_cells.begin() + kMaxHigh, t.high_cells.end(),
-                     [&](CellId a, CellId b) { return request.rewards[a] > request.rewards[b]; });
-    t.high_cells.resize(kMaxHigh);
+  if (t.high_cells.size() > t.max_high) {
+    std::nth_element(t.high_cells.begin(), t.high_cells.begin() + static_cast<std::ptrdiff_t>(t.max_high),
+                     t.high_cells.end(), [&](CellId a, CellId b) { return request.rewards[a] > request.rewards[b]; });
+    t.high_cells.resize(t.max_high);
   }
   t.high_index.assign(static_cast<std::size_t>(cells), -1);
   for (std::size_t h = 0; h < t.high_cells.size(); ++h) t.high_index[t.high_cells[h]] = static_cast<int>(h);

@@ -1367,6 +1367,7 @@ BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<c
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   tables_.threads = 1;
+  tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
   Improved out;
   out.path.assign(plan.begin(), plan.end());
   // (build sets the request's coverage first, also when it runs out of time)
@@ -1401,6 +1402,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
+  tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
   beams_best_ = search_best_ = kNegInf;
   late_gap_proven_ = wide_beside_ran_ = false;
   late_descent_ = {};

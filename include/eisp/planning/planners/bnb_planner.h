@@ -103,6 +103,10 @@ class BnbPlanner final : public Planner {
     // descent stalls well above what its multipliers can reach. 0: none.
     double late_descent_share = 0.125;
     int late_descent_solves = 25;
+    // At most this many high-reward cells (those with the largest rewards): their shares count
+    // only while they are within reach, and their multipliers start at 1 (docs/design.md 38).
+    // The others well above the common reward are DP cells. At least 0.
+    int max_high_cells = 128;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -227,6 +231,7 @@ class BnbPlanner final : public Planner {
     std::vector<std::int32_t> high_need;  // [(x * high_cells + h) * (D + 1) + d]: energy needed
                                           // from x to see high cell h within distance d
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
+    std::size_t max_high = 128;           // at most this many high cells (Settings::max_high_cells)
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
     int threads = 1;                      // threads of this step (the DP and the search)
     std::unique_ptr<WorkerPool> pool = std::make_unique<WorkerPool>();  // their threads
