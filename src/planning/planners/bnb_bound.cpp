@@ -87,8 +87,9 @@ void high_need_of(const Grid& grid, const std::vector<int>& to_goal, std::size_t
 // largest rewards: the DP could collect them again after every loop, so their multipliers start
 // at 1 (the bound then counts their capacity, not their credits), and the search counts their
 // shares only while a cell within D of them is still reachable with the energy left (high_need).
-// Those left out are DP cells, their multipliers from 0: as the grid's observed part grows, they
-// are the likely targets (docs/design.md 38).
+// Those left out are DP cells, their multipliers from 0, whose credits the DP counts again after
+// each loop until the descent raises them; a mission has more such cells as it observes more
+// of its grid (docs/design.md 38).
 bool build_high(const PlanRequest& request, BnbPlanner::Tables& t, Clock::time_point deadline) {
   constexpr std::size_t kFew = 48;
   const Grid& grid = *request.grid;
