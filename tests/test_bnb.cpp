@@ -37,7 +37,8 @@ const Variant kVariants[] = {
     {"default", {}},
     {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}},
     {"lagrangian, memory 2", {.warmup_nodes = 0, .warmup_per_edge = 0, .credit_memory = 2}},
-    {"lagrangian, no early beams", {.warmup_nodes = 0, .warmup_per_edge = 0, .early_beams = false}}};
+    {"lagrangian, no early beams", {.warmup_nodes = 0, .warmup_per_edge = 0, .early_beams = false}},
+    {"lagrangian, deflected descent", {.warmup_nodes = 0, .warmup_per_edge = 0, .descent_deflection = 0.7}}};
 
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
@@ -748,9 +749,10 @@ TEST(BnbBound, AMemoryOfFourBoundsNoHigherAndStaysAboveTheOptimum) {
 }
 
 TEST(BnbBound, TighteningLowersTheRootBoundAndKeepsItAboveTheOptimum) {
+  // With the plain subgradient and with deflected directions (Settings::descent_deflection).
   std::mt19937 rng(31);
   BruteForcePlanner brute;
-  int lowered = 0;
+  int lowered[3] = {}, deflected = 0;
   for (int i = 0; i < 40; ++i) {
     SCOPED_TRACE("instance " + std::to_string(i));
     const Built b = build(rng, 4, 4, 8);
@@ -758,25 +760,60 @@ TEST(BnbBound, TighteningLowersTheRootBoundAndKeepsItAboveTheOptimum) {
     const PlanResult best = brute.solve(request);
     const Coverage coverage(b.t.grid, b.t.rewards, b.t.D, b.t.lambda);
     const double J0 = coverage.objective(std::vector<CellId>{b.dag.cell(b.dag.source())});
-    BnbPlanner::Tables t;
-    bnb_bound::build(request, t);
-    const double before = bnb_bound::root_bound(request, t);
-    int plans = 0;
-    const double after = bnb_bound::tighten(
-        request, t, 0.0, 50, std::chrono::steady_clock::time_point::max(), [&](std::span<const ProductNode> plan) {
-          // every DP plan is a plan of the DAG, no better than the optimum
-          test::expect_plan_of_dag(b.dag, b.dag.source(), plan);
-          EXPECT_LE(coverage.objective(path_cells(b.dag, plan)), best.objective + 1e-9);
-          ++plans;
-          return 0.0;
-        });
-    EXPECT_GT(plans, 0);
-    EXPECT_LE(after, before + 1e-12);
-    EXPECT_NEAR(after, bnb_bound::root_bound(request, t), 1e-9);  // the tables hold the best multipliers
-    EXPECT_GE(J0 + after, best.objective - 1e-9);
-    if (after < before - 1e-6) ++lowered;
+    double plain = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double deflection = 0.5 * k;
+      SCOPED_TRACE("deflection " + std::to_string(deflection));
+      BnbPlanner::Tables t;
+      t.deflection = deflection;
+      bnb_bound::build(request, t);
+      const double before = bnb_bound::root_bound(request, t);
+      int plans = 0;
+      const double after = bnb_bound::tighten(
+          request, t, 0.0, 50, std::chrono::steady_clock::time_point::max(), [&](std::span<const ProductNode> plan) {
+            // every DP plan is a plan of the DAG, no better than the optimum
+            test::expect_plan_of_dag(b.dag, b.dag.source(), plan);
+            EXPECT_LE(coverage.objective(path_cells(b.dag, plan)), best.objective + 1e-9);
+            ++plans;
+            return 0.0;
+          });
+      EXPECT_GT(plans, 0);
+      EXPECT_LE(after, before + 1e-12);
+      EXPECT_NEAR(after, bnb_bound::root_bound(request, t), 1e-9);  // the tables hold the best multipliers
+      EXPECT_GE(J0 + after, best.objective - 1e-9);
+      if (after < before - 1e-6) ++lowered[k];
+      if (k == 0) plain = after;
+      if (k > 0 && std::abs(after - plain) > 1e-9) ++deflected;
+    }
   }
-  EXPECT_GT(lowered, 10);
+  for (const int n : lowered) EXPECT_GT(n, 10);
+  EXPECT_GT(deflected, 0);  // the deflection changes where the descent goes (2 of 40 here)
+}
+
+TEST(BnbBound, ADeflectedDescentGoesElsewhereAndStaysAboveTheOptimum) {
+  // The 10x10 spare-22 first step: 30 solves of the descent with deflections 0, 0.5 and 1 end at
+  // three different bounds, each at least the optimum that bnb proves.
+  const auto step = first_step(RuntimeCase::with_spare(10, 22));
+  const PlanRequest request = step->request(60);
+  BnbPlanner bnb;
+  const PlanResult best = bnb.solve(request);
+  ASSERT_TRUE(best.proven_optimal());
+  const Coverage coverage(*request.grid, request.rewards, request.D, request.lambda);
+  const double J0 = coverage.objective(std::vector<CellId>{request.dag->cell(request.source)});
+  std::vector<double> bounds;
+  for (const double deflection : {0.0, 0.5, 1.0}) {
+    SCOPED_TRACE("deflection " + std::to_string(deflection));
+    BnbPlanner::Tables t;
+    t.deflection = deflection;
+    ASSERT_TRUE(bnb_bound::build(request, t));
+    const double before = bnb_bound::root_bound(request, t);
+    const double after = bnb_bound::tighten(request, t, 0.0, 30, std::chrono::steady_clock::time_point::max(),
+                                            [](std::span<const ProductNode>) { return 0.0; });
+    EXPECT_LT(after, before);
+    EXPECT_GE(J0 + after, best.objective - 1e-9);
+    for (const double other : bounds) EXPECT_GT(std::abs(after - other), 1e-9);
+    bounds.push_back(after);
+  }
 }
 
 TEST(BnbBound, TheDescentsFloatTablesLieAboveTheSearchsAndCloseToThem) {

@@ -756,6 +756,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
   double theta = first_theta;
   int stall = 0;
   std::vector<std::int32_t> credits(t.nu.size(), 0);
+  std::vector<double> direction(t.nu.size(), 0.0);  // the last step's (0 at the start)
   std::vector<ProductNode> plan;
   // An iteration ends with a trial DP (and the descent with a DP of the search's table, unless
   // its best multipliers are the first): it starts only if both are expected to end in time. The
@@ -794,12 +795,26 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
     best_dp_plan(request, t, trial, plan, credits);
     target = std::max(target, on_plan(plan));
     if (L - target <= kClose * std::max(1.0, std::abs(target)) || theta < kMinTheta) break;
+    // The direction: the subgradient, deflected by the last direction when the two point apart
+    // (t.deflection > 0), with the components that cannot move (a multiplier at 0 or Delta
+    // pushed beyond it) set to 0.
+    double gd = 0, dd = 0;
+    if (t.deflection > 0)
+      for (CellId c = 0; c < cells; ++c)
+        for (int d = 0; d < nearest[c]; ++d) {
+          const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
+          gd += (1.0 - credits[i]) * direction[i];
+          dd += direction[i] * direction[i];
+        }
+    const double beta = dd > 0 && gd < 0 ? -t.deflection * gd / dd : 0.0;
     double norm = 0;
     for (CellId c = 0; c < cells; ++c) {
       for (int d = 0; d < nearest[c]; ++d) {
         const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
-        const double g = 1.0 - credits[i];
-        if ((g > 0 && t.nu[i] > 0) || (g < 0 && t.nu[i] < t.delta[i])) norm += g * g;
+        double g = 1.0 - credits[i] + beta * direction[i];
+        if (!((g > 0 && t.nu[i] > 0) || (g < 0 && t.nu[i] < t.delta[i]))) g = 0;
+        direction[i] = g;
+        norm += g * g;
       }
     }
     if (norm == 0) break;  // no multiplier can move
@@ -807,7 +822,7 @@ double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target,
     for (CellId c = 0; c < cells; ++c) {
       for (int d = 0; d < nearest[c]; ++d) {
         const std::size_t i = static_cast<std::size_t>(c) * (D + 1) + d;
-        t.nu[i] = std::clamp(t.nu[i] - step * (1.0 - credits[i]), 0.0, t.delta[i]);
+        t.nu[i] = std::clamp(t.nu[i] - step * direction[i], 0.0, t.delta[i]);
       }
     }
     try_nu();

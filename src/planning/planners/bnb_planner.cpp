@@ -1403,6 +1403,7 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
   tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
+  tables_.deflection = descent_.deflection = std::max(0.0, settings_.descent_deflection);
   beams_best_ = search_best_ = kNegInf;
   late_gap_proven_ = wide_beside_ran_ = false;
   late_descent_ = {};

@@ -107,6 +107,10 @@ class BnbPlanner final : public Planner {
     // only while they are within reach, and their multipliers start at 1 (docs/design.md 38).
     // The others well above the common reward are DP cells. At least 0.
     int max_high_cells = 128;
+    // The descent's direction: the subgradient g plus beta x the last direction d, beta =
+    // descent_deflection x -g.d / |d|^2 when g.d < 0 (a deflected subgradient, as Camerini,
+    // Fratta and Maffioli's; docs/design.md 39). 0: the subgradient alone.
+    double descent_deflection = 0;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -232,6 +236,7 @@ class BnbPlanner final : public Planner {
                                           // from x to see high cell h within distance d
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
     std::size_t max_high = 128;           // at most this many high cells (Settings::max_high_cells)
+    double deflection = 0;                // of the descent's direction (Settings::descent_deflection)
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
     int threads = 1;                      // threads of this step (the DP and the search)
     std::unique_ptr<WorkerPool> pool = std::make_unique<WorkerPool>();  // their threads
