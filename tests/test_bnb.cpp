@@ -418,10 +418,10 @@ TEST(BnbBound, AnyMultipliersBoundEveryPlanWithAMemoryOfFour) {
 // A 12x12 world whose cells are worth 0.01 but for `high` of them, at random, each worth more
 // than 1.5x that (0.5 + 0.01 i, all different); start and goal in the first row, 5 moves apart.
 struct ManyHighCells {
-  test::TinyInstance t;
-  ProductDag dag;
+  Built world;
   std::vector<CellId> high;  // by reward, the largest first
   ManyHighCells(std::mt19937& rng, int count, int spare, int D) {
+    test::TinyInstance& t = world.t;
     t.grid = Grid(12, 12);
     t.start = 0, t.goal = 5;
     t.energy = 5 + spare;
@@ -432,10 +432,10 @@ struct ManyHighCells {
     std::shuffle(cells.begin(), cells.end(), rng);
     high.assign(cells.begin(), cells.begin() + count);
     for (int i = 0; i < count; ++i) t.rewards[high[i]] = 0.5 + 0.01 * (count - i);
-    dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
+    world.dag = ProductDag::build(t.grid, t.start, t.goal, t.energy);
   }
   PlanRequest request(double time_limit = 60, std::int64_t node_limit = INT64_MAX) const {
-    return PlanRequest{&t.grid, &dag, dag.source(), t.rewards, t.D, t.lambda, time_limit, node_limit, {}};
+    return world.request(world.dag.source(), time_limit, node_limit);
   }
 };
 

@@ -657,6 +657,7 @@ void lend_descent(const PlanRequest& request, BnbPlanner::Tables& t, BnbPlanner:
   descent.slots = t.slots;
   descent.slot_after = t.slot_after;
   descent.dp_seconds = t.dp_seconds;
+  descent.deflection = t.deflection;
   descent.threads = 1;
 }
 

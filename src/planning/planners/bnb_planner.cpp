@@ -1358,6 +1358,12 @@ std::size_t widening_beams(Search& search, ProductNode source, const Beam& beam,
 
 }  // namespace
 
+// The settings the bound tables read (fixed for the planner's life).
+BnbPlanner::BnbPlanner(Settings settings) : settings_(settings) {
+  tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
+  tables_.deflection = std::max(0.0, settings_.descent_deflection);
+}
+
 BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<const ProductNode> plan, int moves) {
   const ProductDag& dag = *request.dag;
   if (!valid_plan(dag, request.source, plan))
@@ -1367,7 +1373,6 @@ BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<c
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   tables_.threads = 1;
-  tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
   Improved out;
   out.path.assign(plan.begin(), plan.end());
   // (build sets the request's coverage first, also when it runs out of time)
@@ -1402,8 +1407,6 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
-  tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
-  tables_.deflection = descent_.deflection = std::max(0.0, settings_.descent_deflection);
   beams_best_ = search_best_ = kNegInf;
   late_gap_proven_ = wide_beside_ran_ = false;
   late_descent_ = {};

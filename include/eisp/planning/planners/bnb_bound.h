@@ -99,8 +99,8 @@ bool parallel_dp(const PlanRequest& request, const BnbPlanner::Tables& t, int sl
 
 // The memory-4 descent on a thread of its own, beside a search that goes on with `t`'s tables
 // at memory 2 (which it reads, and which the descent must not change): lend_descent gives
-// `descent` what lengthen_memory and tighten read (copies of the multipliers, the root's view and
-// the memory-2 DP time; the credit lists and the memory-4 buffers themselves, which the search
+// `descent` what lengthen_memory and tighten read (copies of the multipliers, the root's view,
+// the memory-2 DP time and the deflection; the credit lists and the memory-4 buffers themselves, which the search
 // does not read), to run at one thread. take_descent then gives them back, and, when `lengthened`
 // (the descent's lengthen_memory returned true), moves the descent's memory-4 bound into `t`.
 void lend_descent(const PlanRequest& request, BnbPlanner::Tables& t, BnbPlanner::Tables& descent);
@@ -133,7 +133,8 @@ double root_bound(const PlanRequest& request, const BnbPlanner::Tables& t);
 // spare energy 16..30, a large first step from the start multipliers (the target is the
 // incumbent's, often well below the optimum), 1 when the descent goes on from multipliers near
 // their best (after lengthen_memory). `restore_by`, when later than `deadline` (the descent's
-// share of a step, not the step's end), is when the restoring must end instead.
+// share of a step, not the step's end), is when the restoring must end instead. With
+// t.deflection > 0 the steps follow a deflected subgradient (BnbPlanner::Settings::descent_deflection).
 double tighten(const PlanRequest& request, BnbPlanner::Tables& t, double target, int iterations,
                std::chrono::steady_clock::time_point deadline,
                const std::function<double(std::span<const ProductNode>)>& on_plan, std::span<const double> start = {},

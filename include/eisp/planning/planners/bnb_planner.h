@@ -146,8 +146,8 @@ class BnbPlanner final : public Planner {
   Pick last_pick() const { return last_pick_; }
   // The threads a request asks for: request.threads, or every core when it is 0.
   static int threads_of(const PlanRequest& request);
-  BnbPlanner() = default;
-  explicit BnbPlanner(Settings settings) : settings_(settings) {}
+  BnbPlanner() : BnbPlanner(Settings{}) {}
+  explicit BnbPlanner(Settings settings);
 
   // The window search on its own: `plan`, a plan from request.source, is improved until no
   // stretch of it from a node i to node j = i + `moves` (or to its goal node) can be replaced by a
