@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "eisp/evaluation/scenario_generator.h"
 #include "eisp/planning/coverage.h"
@@ -38,7 +41,9 @@ const Variant kVariants[] = {
     {"lagrangian", {.warmup_nodes = 0, .warmup_per_edge = 0}},
     {"lagrangian, memory 2", {.warmup_nodes = 0, .warmup_per_edge = 0, .credit_memory = 2}},
     {"lagrangian, no early beams", {.warmup_nodes = 0, .warmup_per_edge = 0, .early_beams = false}},
-    {"lagrangian, deflected descent", {.warmup_nodes = 0, .warmup_per_edge = 0, .descent_deflection = 0.7}}};
+    {"lagrangian, plain descent", {.warmup_nodes = 0, .warmup_per_edge = 0, .first_step_deflection = 0}},
+    {"lagrangian, deflection 1",
+     {.warmup_nodes = 0, .warmup_per_edge = 0, .descent_deflection = 1, .first_step_deflection = 1}}};
 
 // Some node reachable from the DAG's source (later mission steps plan from inner nodes).
 ProductNode some_source(const ProductDag& dag, std::mt19937& rng) {
@@ -816,6 +821,32 @@ TEST(BnbBound, ADeflectedDescentGoesElsewhereAndStaysAboveTheOptimum) {
   }
 }
 
+TEST(Bnb, AStepWithoutAWarmStartDescendsWithTheFirstStepsDeflection) {
+  // The 10x10 spare-24 first step on one thread, whose search reaches the descent: without a
+  // warm start the descent's deflection is first_step_deflection, with one descent_deflection
+  // (a negative one is 0). Every pair of settings proves the same optimum.
+  const auto step = first_step(RuntimeCase::with_spare(10, 24));
+  PlanRequest request = step->request(60);
+  request.threads = 1;
+  // A warm start that is not the optimum (a least-energy path), so that the search still runs.
+  const std::vector<ProductNode> warm = least_energy_path(*request.dag, request.source);
+  std::optional<double> optimum;
+  for (const auto& [first, later] : std::vector<std::pair<double, double>>{{1, 0}, {0, 0.7}, {-1, 0.5}, {0.5, -2}}) {
+    for (const bool warmed : {false, true}) {
+      SCOPED_TRACE("first step " + std::to_string(first) + ", later " + std::to_string(later) +
+                   (warmed ? ", warm start" : ", no warm start"));
+      BnbPlanner bnb({.descent_deflection = later, .first_step_deflection = first});
+      PlanRequest r = request;
+      if (warmed) r.warm_start = warm;
+      const PlanResult result = bnb.solve(r);
+      EXPECT_EQ(bnb.last_deflection(), std::max(0.0, warmed ? later : first));
+      ASSERT_TRUE(result.proven_optimal());
+      if (!optimum) optimum = result.objective;
+      EXPECT_NEAR(result.objective, *optimum, 1e-9);
+    }
+  }
+}
+
 TEST(BnbBound, TheDescentsFloatTablesLieAboveTheSearchsAndCloseToThem) {
   // Random multipliers at memory 2 and 4: every trial gain and every trial DP value (floats
   // rounded upward) is at least the search's double for the same multipliers, within a few
@@ -910,25 +941,33 @@ TEST(Bnb, TheMemoryFourDescentEndsAtItsShareOfTheTimeLimit) {
   // The 10x10 first step with 24 spare moves reaches the memory-4 descent (51 DP solves, well
   // under a second). A quarter of a 600 s limit is never reached: the default share solves as a
   // descent without one does, node for node (on one thread, without the early beams, whose
-  // widths depend on the clock). A share of 0 ends the descent before its first DP: the search
-  // then explores another number of nodes and proves the same plan.
+  // widths depend on the clock), with the plain descent and with a deflected one. A share of 0
+  // ends the descent before its first DP: the search then explores another number of nodes and
+  // proves the same optimum (with the plain descent the same plan; with the deflected one, a
+  // tie of it: the pick among ties reads the bound tables).
   const auto step = first_step({10, 17 + 24});
   PlanRequest request = step->request(600);
   request.threads = 1;
-  const auto solve = [&](double share) {
-    return BnbPlanner({.early_beams = false, .long_memory_share = share}).solve(request);
-  };
-  const PlanResult unlimited = solve(1), quarter = solve(BnbPlanner::Settings{}.long_memory_share), none = solve(0);
   EXPECT_EQ(BnbPlanner::Settings{}.long_memory_share, 0.25);
-  for (const PlanResult* r : {&unlimited, &quarter, &none}) {
-    test::expect_valid_plan(request, *r);
-    ASSERT_EQ(r->status, PlanStatus::optimal);
+  for (const double deflection : {0.0, 1.0}) {
+    SCOPED_TRACE("deflection " + std::to_string(deflection));
+    const auto solve = [&](double share) {
+      return BnbPlanner({.early_beams = false, .long_memory_share = share, .first_step_deflection = deflection})
+          .solve(request);
+    };
+    const PlanResult unlimited = solve(1), quarter = solve(BnbPlanner::Settings{}.long_memory_share), none = solve(0);
+    for (const PlanResult* r : {&unlimited, &quarter, &none}) {
+      test::expect_valid_plan(request, *r);
+      ASSERT_EQ(r->status, PlanStatus::optimal);
+    }
+    EXPECT_EQ(quarter.nodes_explored, unlimited.nodes_explored);
+    EXPECT_EQ(quarter.cells, unlimited.cells);
+    EXPECT_NE(none.nodes_explored, unlimited.nodes_explored);
+    if (deflection == 0) {
+      EXPECT_EQ(none.cells, unlimited.cells);
+    }
+    EXPECT_NEAR(none.objective, unlimited.objective, 1e-9);
   }
-  EXPECT_EQ(quarter.nodes_explored, unlimited.nodes_explored);
-  EXPECT_EQ(quarter.cells, unlimited.cells);
-  EXPECT_NE(none.nodes_explored, unlimited.nodes_explored);
-  EXPECT_EQ(none.cells, unlimited.cells);
-  EXPECT_NEAR(none.objective, unlimited.objective, 1e-9);
 }
 
 TEST(Bnb, ProvesEveryStepOfALargeMissionWhereOnlyAFewCellsAreWorthAnything) {

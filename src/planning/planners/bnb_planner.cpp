@@ -1358,10 +1358,9 @@ std::size_t widening_beams(Search& search, ProductNode source, const Beam& beam,
 
 }  // namespace
 
-// The settings the bound tables read (fixed for the planner's life).
+// The settings the bound tables read that are fixed for the planner's life.
 BnbPlanner::BnbPlanner(Settings settings) : settings_(settings) {
   tables_.max_high = static_cast<std::size_t>(std::max(0, settings_.max_high_cells));
-  tables_.deflection = std::max(0.0, settings_.descent_deflection);
 }
 
 BnbPlanner::Improved BnbPlanner::improve(const PlanRequest& request, std::span<const ProductNode> plan, int moves) {
@@ -1407,6 +1406,8 @@ PlanResult BnbPlanner::solve(const PlanRequest& request) {
       start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit_s));
   const ProductDag& dag = *request.dag;
   tables_.threads = threads_of(request);
+  tables_.deflection =
+      std::max(0.0, request.warm_start.empty() ? settings_.first_step_deflection : settings_.descent_deflection);
   beams_best_ = search_best_ = kNegInf;
   late_gap_proven_ = wide_beside_ran_ = false;
   late_descent_ = {};

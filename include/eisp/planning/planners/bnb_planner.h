@@ -111,6 +111,9 @@ class BnbPlanner final : public Planner {
     // descent_deflection x -g.d / |d|^2 when g.d < 0 (a deflected subgradient, as Camerini,
     // Fratta and Maffioli's; docs/design.md 39). 0: the subgradient alone.
     double descent_deflection = 0;
+    // The same on a step without a warm start (a mission's first step: no plan to go on from),
+    // in place of descent_deflection (docs/design.md 40).
+    double first_step_deflection = 0.7;
   };
   // Search nodes of the last solve on its longest thread: the sequential stages plus, for each
   // parallel pass, its busiest thread. nodes_explored / this is the speed-up of the threads if
@@ -135,6 +138,9 @@ class BnbPlanner final : public Planner {
     double after = 0;
   };
   const LateDescent& late_descent() const { return late_descent_; }
+  // The deflection of the last solve's descents: Settings::first_step_deflection when its request
+  // had no warm start, else descent_deflection (at least 0).
+  double last_deflection() const { return tables_.deflection; }
   // Whether the last solve ran the wide memory-2 beam beside its descent (Settings::wide_beam_beside).
   bool wide_beam_beside_ran() const { return wide_beside_ran_; }
   // Subtrees the threads of the last solve's passes gave to each other (work sharing: a thread
@@ -236,7 +242,7 @@ class BnbPlanner final : public Planner {
                                           // from x to see high cell h within distance d
     std::vector<std::uint8_t> near_high;  // per cell v: some high cell is seen from v
     std::size_t max_high = 128;           // at most this many high cells (Settings::max_high_cells)
-    double deflection = 0;                // of the descent's direction (Settings::descent_deflection)
+    double deflection = 0;                // of the descent's direction (Settings::descent_deflection, the step's)
     std::vector<std::uint64_t> cell_key;  // Zobrist keys: [2 x]: x in the set, [2 x + 1]: at x
     int threads = 1;                      // threads of this step (the DP and the search)
     std::unique_ptr<WorkerPool> pool = std::make_unique<WorkerPool>();  // their threads
