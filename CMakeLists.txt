@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(eisp VERSION 0.4.9 LANGUAGES CXX)
+project(eisp VERSION 0.4.10 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
