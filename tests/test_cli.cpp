@@ -196,7 +196,7 @@ TEST(Bench, QuickAgreesWithCbcAndReportsTheHostSteal) {
 }
 
 // bench --large --quick: the threads row (one and two threads prove the same plan), its host
-// steal, and the time-limit checks' lines with the slowest steps they saw.
+// steal, the time-limit checks' lines with the slowest steps they saw, and the descent table.
 TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
   const auto r = test::run_eisp("bench --large --quick --bnb-time-limit 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -221,6 +221,22 @@ TEST(Bench, LargeQuickProvesTheSamePlanOnOneAndTwoThreads) {
   const std::string milp_slowest = between(r.out, "Time-limit check (100x100, milp, 2 s): slowest step ", " ms");
   ASSERT_FALSE(milp_slowest.empty()) << r.out;
   EXPECT_GE(std::stod(milp_slowest), 2000.0);
+  // The descent table: the step proven with the first step's deflection and without it, the
+  // ratio of their times, and (one step in --quick) a geometric mean equal to it.
+  const auto descent_at = r.out.find("## Descent: hard first steps");
+  ASSERT_NE(descent_at, std::string::npos) << r.out;
+  const std::string descent = r.out.substr(descent_at);
+  const auto descent_header = table_row(descent, "| grid | spare |");
+  const auto deflected = table_row(descent, "| 10x10 | 20 |");
+  ASSERT_EQ(descent_header.size(), 11u) << descent;
+  ASSERT_EQ(deflected.size(), descent_header.size()) << descent;
+  EXPECT_EQ(descent_header[2], "ms 0.7");
+  EXPECT_EQ(deflected[5], "optimal");
+  EXPECT_EQ(deflected[9], "optimal");
+  EXPECT_EQ(deflected[4], "0.000%");
+  const double ratio = std::stod(deflected[10]);
+  EXPECT_NEAR(ratio, std::stod(deflected[6]) / std::stod(deflected[2]), 0.01 + 0.001 * ratio);
+  EXPECT_EQ(between(descent, "Geometric mean of ms 0 / ms 0.7: ", "\n"), deflected[10]);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // `eisp bench`: the runtime table of the paper (Table II) for both backends in one run, larger
 // grids, a sweep of spare energy and a whole Mars mission.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -366,27 +367,31 @@ void threads_row(const RuntimeCase& c, const BenchArgs& args) {
   std::fflush(stdout);
 }
 
-// A first step solved by bnb with `settings` on one thread.
+// A first step solved by bnb with `settings` on `threads` threads (0: every core).
 template <class Step>
-PlanResult one_thread(const Step& step, const BnbPlanner::Settings& settings, double limit) {
+PlanResult first_solve(const Step& step, const BnbPlanner::Settings& settings, double limit, int threads = 1) {
   BnbPlanner bnb(settings);
   PlanRequest request = step->request(limit);
-  request.threads = 1;
+  request.threads = threads;
   return bnb.solve(request);
 }
 
-// One hard first step on one thread, with credits of memory 4 (the default) and 2, in the same run.
-void memory_row(const RuntimeCase& c, double limit) {
+// One hard first step solved with settings `a`, then `b`, in the same run (each on a new planner):
+// the time, nodes, gap and status of each, and b's time over a's, which it returns.
+double pair_row(const RuntimeCase& c, const BnbPlanner::Settings& a, const BnbPlanner::Settings& b, double limit,
+                int threads) {
   const auto step = first_step(c);
   std::printf("| %s | %d |", c.label().c_str(), c.spare());
   PlanResult r[2];
   for (int k = 0; k < 2; ++k) {
-    r[k] = one_thread(step, {.credit_memory = k == 0 ? 4 : 2}, limit);
+    r[k] = first_solve(step, k == 0 ? a : b, limit, threads);
     std::printf(" %.1f | %lld | %.3f%% | %s |", r[k].solve_ms, static_cast<long long>(r[k].nodes_explored),
                 100 * r[k].relative_gap(), std::string(to_string(r[k].status)).c_str());
   }
-  std::printf(" %.2f |\n", r[1].solve_ms / std::max(r[0].solve_ms, 1e-3));
+  const double ratio = r[1].solve_ms / std::max(r[0].solve_ms, 1e-3);
+  std::printf(" %.2f |\n", ratio);
   std::fflush(stdout);
+  return ratio;
 }
 
 // One hard first step on one thread: the default, without the window search, without the
@@ -397,7 +402,7 @@ void incumbent_row(const RuntimeCase& c, double limit) {
   const BnbPlanner::Settings settings[] = {
       {}, {.window_moves = 0}, {.widening_beams = false}, {.late_descent_share = 0}};
   for (const BnbPlanner::Settings& setting : settings) {
-    const PlanResult r = one_thread(step, setting, limit);
+    const PlanResult r = first_solve(step, setting, limit);
     std::printf(" %.6f | %.6f | %.3f%% | %s |", r.objective, r.bound, 100 * r.relative_gap(),
                 std::string(to_string(r.status)).c_str());
   }
@@ -427,7 +432,27 @@ void bench_settings(const BenchArgs& args) {
       "| grid | spare | ms 4 | nodes 4 | gap 4 | status 4 | ms 2 | nodes 2 | gap 2 | status 2 | ms 2 / ms 4 |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& c : spare_cases(args.quick, {{10, 24}, {10, 26}, {10, 28}, {20, 36}, {20, 40}, {20, 44}}))
-    memory_row(c, 10.0);
+    pair_row(c, {.credit_memory = 4}, {.credit_memory = 2}, 10.0, 1);
+  std::printf(
+      "\n## Descent: hard first steps on every core, the first step's deflection 0.7 (default) and 0 (the "
+      "plain descent; limit 10 s)\n\n"
+      "| grid | spare | ms 0.7 | nodes 0.7 | gap 0.7 | status 0.7 | ms 0 | nodes 0 | gap 0 | status 0 | ms 0 / ms 0.7 "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  double log_sum = 0;
+  const auto deflected = spare_cases(args.quick, {{10, 20},
+                                                  {10, 22},
+                                                  {10, 24},
+                                                  {10, 26},
+                                                  {10, 28},
+                                                  {20, 30},
+                                                  {20, 34},
+                                                  {20, 36},
+                                                  {20, 38},
+                                                  {20, 40},
+                                                  {20, 42},
+                                                  {20, 44}});
+  for (const auto& c : deflected) log_sum += std::log(pair_row(c, {}, {.first_step_deflection = 0}, 10.0, 0));
+  std::printf("\nGeometric mean of ms 0 / ms 0.7: %.2f\n", std::exp(log_sum / static_cast<double>(deflected.size())));
   if (args.quick) {
     std::printf("\n");
     return;
