@@ -943,8 +943,8 @@ TEST(Bnb, TheMemoryFourDescentEndsAtItsShareOfTheTimeLimit) {
   // descent without one does, node for node (on one thread, without the early beams, whose
   // widths depend on the clock), with the plain descent and with a deflected one. A share of 0
   // ends the descent before its first DP: the search then explores another number of nodes and
-  // proves the same optimum (with the plain descent the same plan; with the deflected one, a
-  // tie of it: the pick among ties reads the bound tables).
+  // proves the same optimum (with the plain descent the same plan; with the deflected one the
+  // same J, which may be another plan of it: the pick among ties reads the bound tables).
   const auto step = first_step({10, 17 + 24});
   PlanRequest request = step->request(600);
   request.threads = 1;
