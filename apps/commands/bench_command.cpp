@@ -433,11 +433,13 @@ void bench_settings(const BenchArgs& args) {
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& c : spare_cases(args.quick, {{10, 24}, {10, 26}, {10, 28}, {20, 36}, {20, 40}, {20, 44}}))
     pair_row(c, {.credit_memory = 4}, {.credit_memory = 2}, 10.0, 1);
+  const double deflection = BnbPlanner::Settings{}.first_step_deflection;  // the default, in the labels
   std::printf(
-      "\n## Descent: hard first steps on every core, the first step's deflection 0.7 (default) and 0 (the "
+      "\n## Descent: hard first steps on every core, the first step's deflection %g (default) and 0 (the "
       "plain descent; limit 10 s)\n\n"
-      "| grid | spare | ms 0.7 | nodes 0.7 | gap 0.7 | status 0.7 | ms 0 | nodes 0 | gap 0 | status 0 | ms 0 / ms 0.7 "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| grid | spare | ms %g | nodes %g | gap %g | status %g | ms 0 | nodes 0 | gap 0 | status 0 | ms 0 / ms %g "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+      deflection, deflection, deflection, deflection, deflection, deflection);
   double log_sum = 0;
   const auto deflected = spare_cases(args.quick, {{10, 20},
                                                   {10, 22},
@@ -452,7 +454,8 @@ void bench_settings(const BenchArgs& args) {
                                                   {20, 42},
                                                   {20, 44}});
   for (const auto& c : deflected) log_sum += std::log(pair_row(c, {}, {.first_step_deflection = 0}, 10.0, 0));
-  std::printf("\nGeometric mean of ms 0 / ms 0.7: %.2f\n", std::exp(log_sum / static_cast<double>(deflected.size())));
+  std::printf("\nGeometric mean of ms 0 / ms %g: %.2f\n", deflection,
+              std::exp(log_sum / static_cast<double>(deflected.size())));
   if (args.quick) {
     std::printf("\n");
     return;
